@@ -1,0 +1,301 @@
+"""The landing controllers: RPC (Sec. 4.1), RAC (Sec. 4.2) and the dual-phase mission.
+
+A controller is a compiled function ``control_step(t, c, y, p, u)``:
+
+* ``t``  time [s];
+* ``c``  the controller's whole state (float64, layout ``shipland.sim.layout.C_*``),
+  updated in place: observers, command filter, phase, diagnostics. Nothing is
+  hidden elsewhere, so the engine can log and restart it;
+* ``y``  the measurement (30): plant state x (24) + ship body accelerations (6);
+* ``p``  the frozen parameter record (``PARAM_DTYPE``);
+* ``u``  output: rotor inputs [T_m, T_t, a_s, b_s] (4).
+
+Per-axis sliding laws (fixed-time NTSM, finite-time, adaptive SMC) are chosen by
+``p.law``; the cascade (observers, command filter, thrust/attitude extraction,
+allocation) is shared, so every law sees the same plant and disturbances.
+"""
+
+import numba
+import numpy as np
+
+from shipland.control.command_filter import command_filter_step
+from shipland.control.ntsm import adaptive_smc, adaptive_smc_k_dot, finite_time, ntsm_fixed_time
+from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
+from shipland.models.helicopter import allocate, tau_gamma_of
+from shipland.models.relative import relative_state, ship_inertial_acceleration
+from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matvec
+from shipland.sim.layout import (
+    C_D_HAT_F, C_D_HAT_T, C_ETA_D, C_INIT, C_KHAT, C_PHASE, C_PI, C_S, C_SAT, C_T_SWITCH,
+    C_TAU_G, C_X1, C_X2, C_Z1, C_Z2, C_Z3, C_Z4, C_Z5, C_Z6, C_Z7, C_Z8, LAW_ASMC,
+    LAW_FINITE_TIME, LAW_FIXED_TIME, LAW_OPEN_LOOP, MISSION_APPROACH, MISSION_DESCENT,
+    SWITCH_HOVER,
+)
+
+GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
+
+
+@numba.njit(cache=True, nogil=True)
+def axis_law(group, slot, e, v, F, d_hat, c, p, h):
+    """One channel of the sliding law selected by p.law; returns (Pi, s).
+
+    ``group`` picks the gain set (RPC position 1/2, RPC attitude 3/4, RAC altitude 5/6,
+    RAC attitude 7/8); ``slot`` indexes the adaptive gain of the adaptive SMC in c.
+    """
+    if group == GROUP_POSITION:
+        al_s, be_s, al_r, be_r = p.alpha_1, p.beta_1, p.alpha_2, p.beta_2
+        a, b, cc, r1, r2, varpi = p.ea_1, p.eb_1, p.ec_1, p.ea_2, p.eb_2, p.varpi_1
+        k_al, k_be, c_lin = p.k_alpha_1, p.k_beta_1, p.asmc_c_1
+    elif group == GROUP_ATTITUDE:
+        al_s, be_s, al_r, be_r = p.alpha_3, p.beta_3, p.alpha_4, p.beta_4
+        a, b, cc, r1, r2, varpi = p.ea_3, p.eb_3, p.ec_3, p.ea_4, p.eb_4, p.varpi_2
+        k_al, k_be, c_lin = p.k_alpha_2, p.k_beta_2, p.asmc_c_2
+    elif group == GROUP_ALTITUDE:
+        al_s, be_s, al_r, be_r = p.alpha_5, p.beta_5, p.alpha_6, p.beta_6
+        a, b, cc, r1, r2, varpi = p.ea_5, p.eb_5, p.ec_5, p.ea_6, p.eb_6, p.varpi_3
+        k_al, k_be, c_lin = p.k_alpha_3, p.k_beta_3, p.asmc_c_3
+    else:
+        al_s, be_s, al_r, be_r = p.alpha_7, p.beta_7, p.alpha_8, p.beta_8
+        a, b, cc, r1, r2, varpi = p.ea_7, p.eb_7, p.ec_7, p.ea_8, p.eb_8, p.varpi_4
+        k_al, k_be, c_lin = p.k_alpha_4, p.k_beta_4, p.asmc_c_4
+    if p.law == LAW_FINITE_TIME:
+        return finite_time(e, v, F, d_hat, k_al, k_be, p.ft_gamma, p.ft_rho)
+    if p.law == LAW_ASMC:
+        k_hat = c[C_KHAT + slot]
+        Pi, s = adaptive_smc(e, v, F, d_hat * p.asmc_use_d_hat, c_lin, k_hat, p.asmc_phi)
+        c[C_KHAT + slot] = k_hat + h * adaptive_smc_k_dot(s, p.asmc_gamma_k)
+        return Pi, s
+    return ntsm_fixed_time(e, v, F, d_hat, al_s, be_s, al_r, be_r, a, b, cc, r1, r2, varpi)
+
+
+@numba.njit(cache=True, nogil=True)
+def clamp(x, lo, hi):
+    return min(max(x, lo), hi)
+
+
+@numba.njit(cache=True, nogil=True)
+def thrust_guard(Pi, p):
+    """Thrust-vector guard of the robust mode: Pi_13 >= floor and tilt <= max (REVIEW 2.11).
+
+    DEVIATION: the paper applies Eq. (20) unguarded; with its gains the initial
+    demand points the thrust downwards (Pi_13 < 0) and the truth cascade diverges.
+    Test: tests/control/test_cascade.py::test_guard_bounds_tilt_and_floor.
+    """
+    Pi[2] = max(Pi[2], p.guard_Pi13_min)
+    h = np.sqrt(Pi[0] ** 2 + Pi[1] ** 2)
+    h_max = Pi[2] * np.tan(p.guard_tilt_max)
+    if h > h_max:
+        Pi[0] *= h_max / h
+        Pi[1] *= h_max / h
+
+
+@numba.njit(cache=True, nogil=True)
+def attitude_terms(eta, Omega, p):
+    """(R_r(eta), eta_dot, R_r_dot Omega - R_r I^-1 (Omega x I Omega)): common part of F2, F4."""
+    W = R_r(eta)
+    eta_dot = matvec(W, Omega)
+    a = matvec(R_r_dot(eta, eta_dot), Omega)
+    g = cross(Omega, (p.I_x * Omega[0], p.I_y * Omega[1], p.I_z * Omega[2]))
+    b = matvec(W, (g[0] / p.I_x, g[1] / p.I_y, g[2] / p.I_z))
+    return W, eta_dot, (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+@numba.njit(cache=True, nogil=True)
+def torque_from_Pi(Pi, eta, p):
+    """tau_gamma = I R_r^-1 Pi  (Sec. 4.1 after Eq. 23, Sec. 4.2)."""
+    o = matvec(R_r_inv(eta), Pi)
+    return p.I_x * o[0], p.I_y * o[1], p.I_z * o[2]
+
+
+@numba.njit(cache=True, nogil=True)
+def Pi_from_torque(tau, W, p):
+    """Pi = R_r I^-1 tau_gamma (the realised attitude input, used by the observers)."""
+    return matvec(W, (tau[0] / p.I_x, tau[1] / p.I_y, tau[2] / p.I_z))
+
+
+@numba.njit(cache=True, nogil=True)
+def apply_limits(u, p, h, c):
+    """Actuator limits of the robust mode (thrust, tail thrust, flapping)."""
+    if p.limits < 0.5:
+        return
+    sat = False
+    for i, lo, hi in ((0, p.T_m_min, p.T_m_max), (1, p.T_t_min, p.T_t_max),
+                      (2, -p.flap_max, p.flap_max), (3, -p.flap_max, p.flap_max)):
+        v = clamp(u[i], lo, hi)
+        sat = sat or v != u[i]
+        u[i] = v
+    if sat:
+        c[C_SAT] += h
+
+
+@numba.njit(cache=True, nogil=True)
+def rpc_step(t, c, y, p, u, h):
+    """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
+    rel = np.empty(12)
+    relative_state(y[:24], rel)
+    a2 = ship_inertial_acceleration(y[12:24], y[24:30])
+    eta1 = (y[6], y[7], y[8])
+    Om1 = (y[9], y[10], y[11])
+    # outer loop, Eq. (8): dxi_ddot = F1 + Pi1 + d1
+    e = (rel[0] - p.x_d, rel[1] - p.y_d, rel[2] - p.z_d)
+    v = (rel[3], rel[4], rel[5])
+    F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
+    Pi1 = np.empty(3)
+    for i in range(3):
+        Pi1[i], c[C_S + i] = axis_law(GROUP_POSITION, i, e[i], v[i], F1[i], c[C_Z2 + i], c, p, h)
+    if p.guard > 0.5:
+        thrust_guard(Pi1, p)
+    nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
+    T_m = p.m * nP  # Eq. (20)
+    sp, cp = np.sin(p.psi_1d), np.cos(p.psi_1d)
+    eta_d = (np.arcsin(clamp((Pi1[0] * sp - Pi1[1] * cp) / nP, -1.0, 1.0)),  # Eq. (20)
+             np.arctan((Pi1[0] * cp + Pi1[1] * sp) / Pi1[2]),  # Eq. (20)
+             p.psi_1d)
+    # command filter, Eq. (10); its pre-step output is the reference of this sample
+    X1 = c[C_X1:C_X1 + 3]
+    X2 = c[C_X2:C_X2 + 3]
+    if c[C_INIT] < 0.5:
+        for i in range(3):
+            X1[i] = eta_d[i]
+            X2[i] = 0.0
+    X1_k = (X1[0], X1[1], X1[2])
+    X2_k = (X2[0], X2[1], X2[2])
+    X2_dot = np.empty(3)
+    command_filter_step(X1, X2, np.array(eta_d), p.omega_n, p.Lambda_f, h, X1, X2, X2_dot)
+    ref = eta_d if p.filter_literal > 0.5 else X1_k
+    # inner loop, Eq. (9): deta_ddot = F2 + Pi2 + d2
+    W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
+    F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
+    meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
+    Pi2 = np.empty(3)
+    for i in range(3):
+        Pi2[i], c[C_S + 3 + i] = axis_law(GROUP_ATTITUDE, 3 + i, eta1[i] - ref[i], meas2[i],
+                                          F2[i], c[C_Z4 + i], c, p, h)
+    allocate(T_m, torque_from_Pi(Pi2, eta1, p), p, u)
+    apply_limits(u, p, h, c)
+    # observers (11), (12) with the realised inputs
+    R1 = R_t(eta1)
+    known1 = np.empty(3)
+    for i in range(3):
+        thrust_i = Pi1[i] if p.ideal_outer_loop > 0.5 else u[0] / p.m * R1[i][2]
+        known1[i] = F1[i] + thrust_i
+    if c[C_INIT] < 0.5:
+        for i in range(3):
+            c[C_Z1 + i] = v[i]
+            c[C_Z3 + i] = meas2[i]
+    tau_real = tau_gamma_of(u, p)
+    Pi2_real = Pi_from_torque(tau_real, W, p)
+    known2 = np.array((F2[0] + Pi2_real[0], F2[1] + Pi2_real[1], F2[2] + Pi2_real[2]))
+    z1, z2 = c[C_Z1:C_Z1 + 3], c[C_Z2:C_Z2 + 3]
+    ftdo_vector_step(z1, z2, np.array(v), known1, p.lambda_1, p.lambda_2, p.lambda_3, p.p_d, h, z1, z2)  # Eq. (11)
+    z3, z4 = c[C_Z3:C_Z3 + 3], c[C_Z4:C_Z4 + 3]
+    ftdo_vector_step(z3, z4, np.array(meas2), known2, p.lambda_4, p.lambda_5, p.lambda_6, p.p_d, h, z3, z4)  # Eq. (12)
+    for i in range(3):
+        c[C_ETA_D + i] = eta_d[i]
+        c[C_PI + i] = Pi1[i]
+        c[C_TAU_G + i] = tau_real[i]
+        c[C_D_HAT_F + i] = c[C_Z2 + i]
+        c[C_D_HAT_T + i] = c[C_Z4 + i]
+
+
+@numba.njit(cache=True, nogil=True)
+def rac_step(t, c, y, p, u, h):
+    """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
+    rel = np.empty(12)
+    relative_state(y[:24], rel)
+    a2 = ship_inertial_acceleration(y[12:24], y[24:30])
+    eta1, Om1 = (y[6], y[7], y[8]), (y[9], y[10], y[11])
+    eta2, Om2 = (y[15], y[16], y[17]), (y[21], y[22], y[23])
+    # altitude, Eq. (29): dz_ddot = F3 + Pi3 + d3
+    F3 = -p.g - a2[2]  # Eq. (29)
+    if c[C_INIT] < 0.5:
+        c[C_Z5] = rel[5]
+    Pi3, c[C_S + 2] = axis_law(GROUP_ALTITUDE, 2, rel[2], rel[5], F3, c[C_Z6], c, p, h)
+    ctc = np.cos(eta1[0]) * np.cos(eta1[1])
+    T_m = p.m * Pi3 / ctc  # Sec. 4.2: T_m = m Pi3 / (c_theta1 c_phi1)
+    # relative attitude, Eq. (30): deta_ddot = F4 + Pi4 + d4
+    W1, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
+    W2 = R_r(eta2)
+    eta2_dot = matvec(W2, Om2)
+    s1 = matvec(R_r_dot(eta2, eta2_dot), Om2)
+    s2 = matvec(W2, (y[27], y[28], y[29]))
+    F4 = (Fa[0] - s1[0] - s2[0], Fa[1] - s1[1] - s2[1], Fa[2] - s1[2] - s2[2])  # Eq. (30)
+    if c[C_INIT] < 0.5:
+        for i in range(3):
+            c[C_Z7 + i] = rel[9 + i]
+    Pi4 = np.empty(3)
+    for i in range(3):
+        Pi4[i], c[C_S + 3 + i] = axis_law(GROUP_REL_ATTITUDE, 3 + i, rel[6 + i], rel[9 + i], F4[i],
+                                          c[C_Z8 + i], c, p, h)
+    allocate(T_m, torque_from_Pi(Pi4, eta1, p), p, u)
+    apply_limits(u, p, h, c)
+    # observers (31), (32) with the realised inputs
+    c[C_Z5], c[C_Z6] = ftdo_scalar_step(c[C_Z5], c[C_Z6], rel[5], F3 + u[0] / p.m * ctc,
+                                        p.lambda_7, p.lambda_8, p.lambda_9, p.p_d, h)  # Eq. (31)
+    tau_real = tau_gamma_of(u, p)
+    Pi4_real = Pi_from_torque(tau_real, W1, p)
+    known = np.array((F4[0] + Pi4_real[0], F4[1] + Pi4_real[1], F4[2] + Pi4_real[2]))
+    z7, z8 = c[C_Z7:C_Z7 + 3], c[C_Z8:C_Z8 + 3]
+    ftdo_vector_step(z7, z8, rel[9:12], known, p.lambda_10, p.lambda_11, p.lambda_12, p.p_d, h, z7, z8)  # Eq. (32)
+    for i in range(3):
+        c[C_ETA_D + i] = eta2[i]
+        c[C_TAU_G + i] = tau_real[i]
+        c[C_D_HAT_T + i] = c[C_Z8 + i]
+    c[C_PI] = 0.0
+    c[C_PI + 1] = 0.0
+    c[C_PI + 2] = Pi3
+    c[C_D_HAT_F] = 0.0
+    c[C_D_HAT_F + 1] = 0.0
+    c[C_D_HAT_F + 2] = c[C_Z6]
+
+
+@numba.njit(cache=True, nogil=True)
+def hover_reached(y, c, p):
+    """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7)."""
+    rel = np.empty(12)
+    relative_state(y[:24], rel)
+    e = np.sqrt((rel[0] - p.x_d) ** 2 + (rel[1] - p.y_d) ** 2 + (rel[2] - p.z_d) ** 2)
+    v = np.sqrt(rel[3] ** 2 + rel[4] ** 2 + rel[5] ** 2)
+    a = 0.0
+    for i in range(3):
+        a += (y[6 + i] - c[C_ETA_D + i]) ** 2
+    return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
+
+
+@numba.njit(cache=True, nogil=True)
+def open_loop_step(t, c, y, p, u, h):
+    """Constant rotor inputs u_open (the hover trim by default; scenario hover-open-loop)."""
+    u[0] = p.u_open_0
+    u[1] = p.u_open_1
+    u[2] = p.u_open_2
+    u[3] = p.u_open_3
+
+
+@numba.njit(cache=True, nogil=True)
+def builtin_control(t, c, y, p, u, h):
+    """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC."""
+    if p.law == LAW_OPEN_LOOP:
+        open_loop_step(t, c, y, p, u, h)
+        return
+    if c[C_INIT] < 0.5:
+        c[C_PHASE] = 1.0 if p.mission == MISSION_DESCENT else 0.0
+        c[C_T_SWITCH] = np.nan
+        for i in range(6):
+            c[C_KHAT + i] = p.asmc_k0
+    elif c[C_PHASE] == 0.0 and p.mission != MISSION_APPROACH:
+        go = hover_reached(y, c, p) if p.switch_mode == SWITCH_HOVER else t >= p.t_switch
+        if go:
+            # continuous hand-over: RAC observers start from the RPC estimates
+            c[C_PHASE] = 1.0
+            c[C_T_SWITCH] = t
+            rel = np.empty(12)
+            relative_state(y[:24], rel)
+            c[C_Z5] = rel[5]
+            c[C_Z6] = c[C_Z2 + 2]
+            for i in range(3):
+                c[C_Z7 + i] = rel[9 + i]
+                c[C_Z8 + i] = c[C_Z4 + i]
+    if c[C_PHASE] == 0.0:
+        rpc_step(t, c, y, p, u, h)
+    else:
+        rac_step(t, c, y, p, u, h)
+    c[C_INIT] = 1.0

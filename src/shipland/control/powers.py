@@ -1,0 +1,49 @@
+"""Signed fractional powers and the mu / nu switching functions (REVIEW §1, §2.10).
+
+Every exponent of the paper is a ratio P/Q with Q odd, meaning the real odd root:
+``x^(P/Q) = sig(x, P/Q)`` when P is odd and ``|x|^(P/Q)`` when P is even. A library
+``x**r`` with ``x < 0`` returns NaN, so all fractional powers of possibly negative
+numbers in this package go through :func:`sig` or ``abs`` explicitly.
+
+``mu`` is the switching function (19)/(24)/(37)/(38); ``nu = mu |v|^(1-c)`` is the
+product that appears in the control laws (18)/(23)/(35)/(36). It is computed as one
+bounded function, never as ``mu * |v|**(1-c)`` (that is 0 * inf at v = 0).
+"""
+
+import math
+
+import numba
+
+
+@numba.njit(cache=True, nogil=True)
+def sig(x, r):
+    """sig^r(x) = |x|^r sign(x), with sig(0) = 0 (REVIEW §1)."""
+    if x == 0.0:
+        return 0.0
+    return math.copysign(abs(x) ** r, x)
+
+
+@numba.njit(cache=True, nogil=True)
+def mu_nu_from_x(x, varpi):
+    """(mu, nu) from x = |v|^(c-1) >= 0 (callers that already hold log|v| use this).
+
+    mu = sin(pi x / (2 varpi)) for x < varpi, else 1;  nu = mu / x, nu(0) = pi/(2 varpi).
+    """
+    if x >= varpi:
+        return 1.0, 1.0 / x  # Eq. (19)
+    y = 0.5 * math.pi / varpi
+    if x == 0.0:
+        return 0.0, y  # limit sin(y x)/x -> y  (REVIEW §2.10)
+    mu = math.sin(y * x)  # Eq. (19)/(24)/(37)/(38)
+    return mu, mu / x
+
+
+@numba.njit(cache=True, nogil=True)
+def mu_nu(v, c, varpi):
+    """(mu, nu) of Eq. (19)/(24)/(37)/(38) at velocity error v; c = q/p in (1, 2).
+
+    The paper's argument ``v^(q/p - 1)`` has an even numerator (2/7 with the paper's
+    values), so it is ``x = |v|^(c-1) >= 0``; a signed power here would flip the sign
+    of the reaching law for v < 0 (REVIEW §0.2).
+    """
+    return mu_nu_from_x(abs(v) ** (c - 1.0), varpi)

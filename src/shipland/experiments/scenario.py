@@ -1,0 +1,552 @@
+"""Scenarios: TOML files validated into frozen dataclasses, and their packing into kernels.
+
+Defaults are the paper's values (Table 1, Table 2, Sec. 5) plus the documented
+choices for what the paper leaves out (docs/deviations.md). A scenario file only
+lists what differs; ``base = "name"`` inherits another scenario first.
+"""
+
+import math
+import tomllib
+from dataclasses import dataclass, replace
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from shipland.control.observers import observer_gain_errors
+from shipland.experiments.schema import ScenarioError, build, section, spec, to_dict, to_toml
+from shipland.models.ship import SEA_STATES, SeaState, consistent_rates
+from shipland.sim import layout as L
+
+PI8 = math.pi / 8
+POS = dict(lo=0.0, lo_open=True)
+NONNEG = dict(lo=0.0)
+
+
+@dataclass(frozen=True)
+class SimSpec:
+    duration: float = spec(20.0, "s", "simulated time", **POS)
+    dt: float = spec(1e-3, "s", "RK4 integration step", lo=0.0, lo_open=True, hi=0.05)
+    control_rate_hz: float = spec(1000.0, "Hz", "digital controller rate (1/dt must be a whole multiple)", **POS)
+    log_rate_hz: float = spec(100.0, "Hz", "time-series log rate", **POS)
+    seed: int = spec(0, "", "root seed (numpy SeedSequence)", lo=0, integer=True)
+
+
+@dataclass(frozen=True)
+class HelicopterSpec:
+    m: float = spec(7.4, "kg", "mass (Table 1)", **POS)
+    I_x: float = spec(0.16, "kg m^2", "roll inertia (Table 1)", **POS)
+    I_y: float = spec(0.3, "kg m^2", "pitch inertia (Table 1)", **POS)
+    I_z: float = spec(0.31, "kg m^2", "yaw inertia (Table 1)", **POS)
+    M_a: float = spec(25.23, "N m/rad", "longitudinal flapping stiffness (Table 1)", **POS)
+    L_b: float = spec(25.23, "N m/rad", "lateral flapping stiffness (Table 1)", **POS)
+    l_m: float = spec(0.01, "m", "main rotor hub offset, x (Table 1)", **NONNEG)
+    h_m: float = spec(0.14, "m", "main rotor hub height (Table 1)", **NONNEG)
+    l_t: float = spec(0.95, "m", "tail rotor arm (Table 1)", **POS)
+    h_t: float = spec(0.05, "m", "tail rotor height (Table 1)", **NONNEG)
+    C_m: float = spec(0.004, "N m/N^1.5", "main rotor torque coefficient (Table 1)", **NONNEG)
+    D_m: float = spec(0.63, "N m", "main rotor torque offset (Table 1)", **NONNEG)
+    C_t: float = spec(0.005, "N m/N^1.5", "tail rotor torque coefficient (Table 1)", **NONNEG)
+    D_t: float = spec(0.008, "N m", "tail rotor torque offset (Table 1)", **NONNEG)
+    g: float = spec(9.81, "m/s^2", "gravity", **POS)
+
+
+@dataclass(frozen=True)
+class SeaSpec:
+    heave_amplitude: float = spec(0.137, "m", "custom sea: heave displacement amplitude", **NONNEG)
+    roll_amplitude_deg: float = spec(0.216, "deg", "custom sea: roll amplitude", **NONNEG)
+    pitch_amplitude_deg: float = spec(0.399, "deg", "custom sea: pitch amplitude", **NONNEG)
+    heave_frequency_hz: float = spec(0.082, "Hz", "custom sea: heave frequency", **POS)
+    roll_frequency_hz: float = spec(0.114, "Hz", "custom sea: roll frequency", **POS)
+    pitch_frequency_hz: float = spec(0.086, "Hz", "custom sea: pitch frequency", **POS)
+
+
+@dataclass(frozen=True)
+class ShipSpec:
+    m_11: float = spec(150.0, "kg", "surge mass (Table 1)", **POS)
+    m_22: float = spec(150.0, "kg", "sway mass (Table 1)", **POS)
+    m_33: float = spec(100.0, "kg m^2", "yaw inertia (Table 1)", **POS)
+    d_11: float = spec(150.0, "kg/s", "surge damping (Table 1)", **POS)
+    d_22: float = spec(150.0, "kg/s", "sway damping (Table 1)", **POS)
+    d_33: float = spec(100.0, "kg m^2/s", "yaw damping (Table 1)", **POS)
+    T_x: float = spec(100.0, "N", "surge thrust (Table 1)")
+    T_y: float = spec(-50.0, "N", "sway thrust (Table 1)")
+    T_z: float = spec(0.0, "N m", "yaw moment (Table 1)")
+    sea_state: str = spec("2", "", "Table 2 sea state, 'calm' (no waves) or 'custom' ([ship.sea])",
+                          choices=("calm", "2", "6", "custom"))
+    sea: SeaSpec = section(SeaSpec)
+    random_phases: bool = spec(True, "", "draw the wave phases varrho_i from U[0, 2 pi) per run")
+    phases: tuple = spec([0.0, 0.0, 0.0], "rad", "wave phases [heave, roll, pitch] if not random", n=3)
+    initial_rates: str = spec("consistent", "", "heave/roll/pitch initial rates: 'consistent' "
+                              "(no secular drift) or 'zero' (the paper)", choices=("consistent", "zero"))
+    disturbance_amplitude: tuple = spec([0.0] * 6, "N, N m", "bounded ship disturbances "
+                                        "[d_t1, d_t2, d_t3 (m/s^2), d_s1, d_s2 (rad/s^2), d_s3] amplitudes",
+                                        n=6, lo=0.0)
+    disturbance_omega: float = spec(0.5, "rad/s", "frequency of the ship disturbances", **POS)
+
+
+@dataclass(frozen=True)
+class WindSpec:
+    steady: float = spec(0.5, "N, N m", "steady wind (Sec. 5): 0.5 condition 1, 1.0 condition 2", **NONNEG)
+    cosine: tuple = spec([0.04, 0.05, 0.03], "N, N m", "cosine amplitudes of the Sec. 5 profile", n=3, lo=0.0)
+    omega: float = spec(0.5, "rad/s", "cosine frequency of the Sec. 5 profile", **NONNEG)
+    force_scale: float = spec(1.0, "", "factor on the steady profile in the force channels", **NONNEG)
+    torque_scale: float = spec(1.0, "", "factor on the steady profile in the torque channels", **NONNEG)
+    gust_amplitude: float = spec(0.0, "N, N m", "peak of a discrete 1-cosine gust (0 = off)", **NONNEG)
+    gust_duration: float = spec(2.0, "s", "1-cosine gust duration", **POS)
+    gust_start: float = spec(5.0, "s", "1-cosine gust start time", **NONNEG)
+    gust_direction: tuple = spec([1.0, 0, 0, 0, 0, 0], "", "gust weights on [F_x, F_y, F_z, tau_x, tau_y, tau_z]", n=6)
+
+
+@dataclass(frozen=True)
+class TurbulenceSpec:
+    enabled: bool = spec(True, "", "add shaping-filter turbulence (Sec. 5)")
+    sigma: tuple = spec([2.0] * 6, "N, N m", "intensities sigma for [x, y, z, phi, theta, psi]", n=6, lo=0.0)
+    length_scale: tuple = spec([23.0, 3.0, 23.0, 23.0, 3.0, 23.0], "m", "turbulence length scales L_i", n=6, lo=0.0, lo_open=True)
+    V_wind: float = spec(10.0, "m/s", "V_wind in q = V_wind / L", **POS)
+    normalization: str = spec("std", "", "'std': output std = sigma; 'paper': literal gain sigma sqrt(q)",
+                              choices=("std", "paper"))
+    translational_scale: float = spec(1.0, "", "factor on the force channels", **NONNEG)
+    rotational_scale: float = spec(1.0, "", "factor on the torque channels", **NONNEG)
+    rate_hz: float = spec(100.0, "Hz", "turbulence sample rate (held between samples)", **POS)
+
+
+@dataclass(frozen=True)
+class InitialSpec:
+    xi_1: tuple = spec([6.0, 6.0, 5.0], "m", "helicopter position (inertial, z up)", n=3)
+    V_1: tuple = spec([0.1, 0.1, 0.1], "m/s", "helicopter velocity (inertial)", n=3)
+    eta_1: tuple = spec([0.1, 0.1, 0.1], "rad", "helicopter Euler angles, listed in angle_order", n=3)
+    Omega_1: tuple = spec([0.1, 0.1, 0.1], "rad/s", "helicopter body rates", n=3)
+    xi_2: tuple = spec([1.0, 1.0, 0.0], "m", "ship position (inertial)", n=3)
+    eta_2: tuple = spec([0.0, 0.0, 0.0], "rad or deg", "ship Euler angles, listed in angle_order, unit eta_2_unit", n=3)
+    V_2: tuple = spec([0.0, 0.0, 0.0], "m/s", "ship body velocity [u2, v2, w2]", n=3)
+    Omega_2: tuple = spec([0.0, 0.0, 0.0], "rad/s", "ship body rates [p2, q2, r2]", n=3)
+    angle_order: str = spec("phi,theta,psi", "", "order in which eta_1 and eta_2 are listed",
+                            choices=("phi,theta,psi", "psi,theta,phi"))
+    eta_2_unit: str = spec("rad", "", "unit of eta_2 as listed", choices=("rad", "deg"))
+
+
+@dataclass(frozen=True)
+class ObserverSpec:
+    p_d: float = spec(1.5, "", "high-power exponent p_d > 1 (Theorem 1)", lo=1.0, lo_open=True)
+    lambda_1: float = spec(3.0, "", "observer (11) gain", **POS)
+    lambda_2: float = spec(0.5, "", "observer (11) gain", **POS)
+    lambda_3: float = spec(4.0, "", "observer (11) gain", **POS)
+    lambda_4: float = spec(3.0, "", "observer (12) gain (missing in the paper; REVIEW 4)", **POS)
+    lambda_5: float = spec(0.2, "", "observer (12) gain", **POS)
+    lambda_6: float = spec(0.5, "", "observer (12) gain", **POS)
+    lambda_7: float = spec(3.0, "", "observer (31) gain (= lambda_1)", **POS)
+    lambda_8: float = spec(0.5, "", "observer (31) gain (= lambda_2)", **POS)
+    lambda_9: float = spec(4.0, "", "observer (31) gain (= lambda_3)", **POS)
+    lambda_10: float = spec(3.0, "", "observer (32) gain (= lambda_4)", **POS)
+    lambda_11: float = spec(0.2, "", "observer (32) gain (= lambda_5)", **POS)
+    lambda_12: float = spec(0.5, "", "observer (32) gain (= lambda_6)", **POS)
+    L_1: float = spec(0.0, "m/s^3", "bound on |d1_dot| (Assumption 3; bounds only)", **NONNEG)
+    L_2: float = spec(0.0, "rad/s^3", "bound on |d2_dot| (bounds only)", **NONNEG)
+    L_3: float = spec(0.0, "m/s^3", "bound on |d3_dot| (bounds only)", **NONNEG)
+    L_4: float = spec(0.0, "rad/s^3", "bound on |d4_dot| (bounds only)", **NONNEG)
+
+
+@dataclass(frozen=True)
+class GuardSpec:
+    Pi13_min_g: float = spec(0.5, "g", "robust mode: floor of the vertical acceleration demand Pi_13", **POS)
+    tilt_max_deg: float = spec(30.0, "deg", "robust mode: maximum commanded tilt", lo=0.0, lo_open=True, hi=89.0)
+
+
+@dataclass(frozen=True)
+class LimitsSpec:
+    T_m_min: float = spec(0.0, "N", "robust mode: main rotor thrust lower limit", **NONNEG)
+    T_m_max: float = spec(181.5, "N", "robust mode: main rotor thrust upper limit (2.5 m g)", **POS)
+    T_t_max: float = spec(15.0, "N", "robust mode: |tail rotor thrust| limit", **POS)
+    flap_max_deg: float = spec(17.0, "deg", "robust mode: |a_s|, |b_s| limit", lo=0.0, lo_open=True, hi=45.0)
+
+
+@dataclass(frozen=True)
+class FiniteTimeSpec:
+    k_alpha: tuple = spec([1.3, 1.3, 3.0, 3.0], "", "reaching gains k_alpha [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
+    k_beta: tuple = spec([0.5, 2.5, 2.5, 2.5], "", "surface gains k_beta [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
+    gamma: float = spec(9 / 7, "", "surface exponent gamma in (1, 2) (= q1/p1)", lo=1.0, hi=2.0, lo_open=True, hi_open=True)
+    rho: float = spec(5 / 9, "", "reaching exponent rho in (0, 1) (= p2/q2)", lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+
+
+@dataclass(frozen=True)
+class AdaptiveSMCSpec:
+    c: tuple = spec([0.5, 3.0, 3.0, 3.0], "1/s", "linear surface slopes [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
+    phi: float = spec(0.05, "", "boundary-layer width", **POS)
+    gamma_k: float = spec(1.0, "", "adaptation rate of the switching gain", **NONNEG)
+    k0: float = spec(0.5, "", "initial switching gain", **NONNEG)
+    use_d_hat: bool = spec(True, "", "feed the fixed-time observers' estimate forward")
+
+
+@dataclass(frozen=True)
+class ControlSpec:
+    law: str = spec("fixed-time", "", "sliding law", choices=tuple(L.LAWS))
+    fidelity: str = spec("robust", "", "'paper' (printed law, typos fixed), 'ideal-outer-loop' "
+                         "(designed Pi_1 reaches the translational dynamics), 'robust' (guard + limits)",
+                         choices=("paper", "ideal-outer-loop", "robust"))
+    xi_d: tuple = spec([0.0, 0.0, 0.5], "m", "desired relative position (RPC)", n=3)
+    psi_1d: float = spec(PI8, "rad", "desired yaw (RPC)")
+    filter_reference: str = spec("literal", "", "attitude error against the raw command ('literal', "
+                                 "the paper) or the filter output X1 ('filtered')", choices=("literal", "filtered"))
+    omega_n: float = spec(25.0, "rad/s", "command filter natural frequency (Eq. 10)", **POS)
+    Lambda: float = spec(1.5, "", "command filter damping (Eq. 10)", **POS)
+    alpha: tuple = spec([0.02, 1.3, 0.5, 3.0, 2.5, 3.0, 2.5, 3.0], "", "alpha_1..alpha_8 (Sec. 5; "
+                        "alpha_3, alpha_4, alpha_7, alpha_8 missing, REVIEW 4)", n=8, **POS)
+    beta: tuple = spec([0.5, 1.3, 2.5, 3.0, 2.5, 3.0, 2.5, 3.0], "", "beta_1..beta_8", n=8, **POS)
+    m: tuple = spec([9, 5, 9, 5, 9, 5, 9, 5], "", "exponents m_1..m_8 (odd)", n=8, lo=1, integer=True)
+    n: tuple = spec([5, 3, 5, 3, 5, 3, 5, 3], "", "exponents n_1..n_8 (odd)", n=8, lo=1, integer=True)
+    p: tuple = spec([7, 5, 7, 5, 7, 5, 7, 5], "", "exponents p_1..p_8 (odd)", n=8, lo=1, integer=True)
+    q: tuple = spec([9, 9, 9, 9, 9, 9, 9, 9], "", "exponents q_1..q_8 (odd)", n=8, lo=1, integer=True)
+    varpi: tuple = spec([0.4, 0.4, 0.1, 0.1], "", "mu-function thresholds varpi_1..varpi_4 (printed eps_i)", n=4, **POS)
+    observer: ObserverSpec = section(ObserverSpec)
+    guard: GuardSpec = section(GuardSpec)
+    limits: LimitsSpec = section(LimitsSpec)
+    finite_time: FiniteTimeSpec = section(FiniteTimeSpec)
+    adaptive_smc: AdaptiveSMCSpec = section(AdaptiveSMCSpec)
+    open_loop_u: tuple = spec([0.0, 0.0, 0.0, 0.0], "N, N, rad, rad", "open-loop rotor inputs; all 0 = hover trim", n=4)
+
+
+@dataclass(frozen=True)
+class MissionSpec:
+    mode: str = spec("approach", "", "'approach' (RPC only), 'descent' (RAC only) or 'landing' (both)",
+                     choices=tuple(L.MISSIONS))
+    switch: str = spec("time", "", "RPC -> RAC switch on a fixed 'time' or on the 'hover' criterion",
+                       choices=("time", "hover"))
+    t_switch: float = spec(14.35, "s", "switch time (REVIEW 7: the paper's RPC phase lasted 14.35 s)", **NONNEG)
+    hover_position_tol: float = spec(0.02, "m", "hover criterion: |dxi|", **POS)
+    hover_velocity_tol: float = spec(0.02, "m/s", "hover criterion: |dxi_dot|", **POS)
+    hover_attitude_tol: float = spec(0.02, "rad", "hover criterion: |deta_1|", **POS)
+    z_touchdown: float = spec(0.01, "m", "touchdown when the relative height is <= this", **NONNEG)
+    success_radius: float = spec(0.45, "m", "landing requirement R (Sec. 5.2)", **POS)
+    max_sink_rate: float = spec(0.5, "m/s", "touchdown sink-rate limit (our choice; docs/claims.md)", **POS)
+    max_attitude_deg: float = spec(5.0, "deg", "touchdown relative-attitude limit (our choice)", **POS)
+
+
+@dataclass(frozen=True)
+class EnvelopeSpec:
+    max_tilt_deg: float = spec(80.0, "deg", "left_envelope when |phi_1| or |theta_1| exceeds this "
+                               "(Assumption 2)", lo=0.0, lo_open=True, hi=89.9)
+    max_distance: float = spec(500.0, "m", "left_envelope when the helicopter is this far from the ship", **POS)
+
+
+@dataclass(frozen=True)
+class FaultSpec:
+    start: float = spec(1e9, "s", "fault start time (Remark 10); default never", **NONNEG)
+    thrust_mult: float = spec(1.0, "", "multiplicative thrust effectiveness", **NONNEG)
+    thrust_add: float = spec(0.0, "N", "additive thrust fault")
+    torque_mult: float = spec(1.0, "", "multiplicative torque effectiveness", **NONNEG)
+    torque_add: tuple = spec([0.0, 0.0, 0.0], "N m", "additive body torque fault", n=3)
+    omega: float = spec(0.0, "rad/s", "0: constant fault; else additive parts vary as cos(omega (t - start))", **NONNEG)
+
+
+@dataclass(frozen=True)
+class NoiseSpec:
+    position_std: float = spec(0.0, "m", "measurement noise on the relative position", **NONNEG)
+    velocity_std: float = spec(0.0, "m/s", "measurement noise on the relative velocity", **NONNEG)
+    attitude_std: float = spec(0.0, "rad", "measurement noise on the attitude", **NONNEG)
+    delay: float = spec(0.0, "s", "measurement delay (rounded to control samples)", **NONNEG)
+
+
+@dataclass(frozen=True)
+class DispersionSpec:
+    initial_position_std: float = spec(0.0, "m", "per-run normal offset of the initial helicopter position", **NONNEG)
+    initial_velocity_std: float = spec(0.0, "m/s", "per-run normal offset of the initial velocity", **NONNEG)
+    initial_attitude_std: float = spec(0.0, "rad", "per-run normal offset of the initial attitude", **NONNEG)
+    mass_pct: float = spec(0.0, "%", "uniform +/- mass uncertainty", lo=0.0, hi=50.0)
+    inertia_pct: float = spec(0.0, "%", "uniform +/- inertia uncertainty", lo=0.0, hi=50.0)
+    rotor_pct: float = spec(0.0, "%", "uniform +/- rotor constants (C_m, D_m, C_t, D_t, M_a, L_b)", lo=0.0, hi=50.0)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str = spec("custom", "", "scenario name")
+    description: str = spec("", "", "one-line description")
+    sim: SimSpec = section(SimSpec)
+    helicopter: HelicopterSpec = section(HelicopterSpec)
+    ship: ShipSpec = section(ShipSpec)
+    wind: WindSpec = section(WindSpec)
+    turbulence: TurbulenceSpec = section(TurbulenceSpec)
+    initial: InitialSpec = section(InitialSpec)
+    control: ControlSpec = section(ControlSpec)
+    mission: MissionSpec = section(MissionSpec)
+    envelope: EnvelopeSpec = section(EnvelopeSpec)
+    faults: FaultSpec = section(FaultSpec)
+    noise: NoiseSpec = section(NoiseSpec)
+    dispersion: DispersionSpec = section(DispersionSpec)
+
+    def to_toml(self):
+        return to_toml(to_dict(self)) + "\n"
+
+    @property
+    def ctrl_every(self):
+        return int(round(1.0 / (self.sim.dt * self.sim.control_rate_hz)))
+
+    @property
+    def log_every(self):
+        return max(1, int(round(1.0 / (self.sim.dt * self.sim.log_rate_hz))))
+
+    @property
+    def n_steps(self):
+        return int(round(self.sim.duration / self.sim.dt))
+
+    def sea_state(self):
+        s = self.ship.sea_state
+        if s == "calm":
+            return SeaState(0.0, 0.0, 0.0, 0.082, 0.114, 0.086)
+        if s == "custom":
+            c = self.ship.sea
+            return SeaState(c.heave_amplitude, c.roll_amplitude_deg, c.pitch_amplitude_deg,
+                            c.heave_frequency_hz, c.roll_frequency_hz, c.pitch_frequency_hz)
+        return SEA_STATES[int(s)]
+
+
+# --------------------------------------------------------------------------------------
+# structural checks (exponents, gains, observers, timing, phases)
+# --------------------------------------------------------------------------------------
+
+def structural_errors(sc):
+    """Cross-field rules of the paper and of the engine, one message per violation."""
+    errors = []
+    c = sc.control
+    for i in range(8):
+        j = i + 1
+        m, n, p, q = c.m[i], c.n[i], c.p[i], c.q[i]
+        for name, v in (("m", m), ("n", n), ("p", p), ("q", q)):
+            if v % 2 != 1:
+                errors.append(f"control.{name}[{i}]: {name}_{j} = {v} must be a positive odd integer")
+        if not m > n:
+            errors.append(f"control.m[{i}]: m_{j} = {m} must exceed n_{j} = {n}")
+        if j % 2 == 1:  # sliding surfaces (16), (22), (33), (34)
+            if not p < q < 2 * p:
+                errors.append(f"control.q[{i}]: surface {j} needs p_{j} < q_{j} < 2 p_{j} (got p={p}, q={q})")
+            if not m / n - p / q > 1:
+                errors.append(f"control.m[{i}]: surface {j} needs m_{j}/n_{j} - p_{j}/q_{j} > 1 "
+                              f"(got {m / n - p / q:.4g})")
+        elif not p < q:
+            errors.append(f"control.p[{i}]: reaching law {j} needs p_{j} < q_{j} (got p={p}, q={q})")
+    o = c.observer
+    for (a, b, l3, L_, names) in (
+        (o.lambda_1, o.lambda_2, o.lambda_3, o.L_1, ("lambda_1", "lambda_2", "lambda_3")),
+        (o.lambda_4, o.lambda_5, o.lambda_6, o.L_2, ("lambda_4", "lambda_5", "lambda_6")),
+        (o.lambda_7, o.lambda_8, o.lambda_9, o.L_3, ("lambda_7", "lambda_8", "lambda_9")),
+        (o.lambda_10, o.lambda_11, o.lambda_12, o.L_4, ("lambda_10", "lambda_11", "lambda_12")),
+    ):
+        for msg in observer_gain_errors(a, b, l3, L_, o.p_d, names=names):
+            errors.append(f"control.observer: {msg}")
+    ratio = 1.0 / (sc.sim.dt * sc.sim.control_rate_hz)
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        errors.append(f"sim.control_rate_hz: {sc.sim.control_rate_hz:g} Hz must be 1/dt divided by a "
+                      f"whole number (1/dt = {1 / sc.sim.dt:g} Hz)")
+    if sc.sim.log_rate_hz > 1.0 / sc.sim.dt:
+        errors.append(f"sim.log_rate_hz: {sc.sim.log_rate_hz:g} Hz exceeds the integration rate {1 / sc.sim.dt:g} Hz")
+    if sc.mission.mode == "landing" and sc.mission.switch == "time" and not sc.mission.t_switch < sc.sim.duration:
+        errors.append(f"mission.t_switch: {sc.mission.t_switch:g} s must lie inside sim.duration = "
+                      f"{sc.sim.duration:g} s")
+    if sc.mission.mode != "approach":
+        x0 = to_state(sc, np.zeros(3))[0]
+        if x0[2] - x0[14] <= sc.mission.z_touchdown:
+            errors.append(f"mission.z_touchdown: {sc.mission.z_touchdown:g} m must be below the initial "
+                          f"relative height {x0[2] - x0[14]:g} m")
+    if sc.mission.mode == "approach" and sc.mission.switch == "hover":
+        errors.append("mission.switch: 'hover' needs mission.mode = 'landing'")
+    return errors
+
+
+# --------------------------------------------------------------------------------------
+# loading
+# --------------------------------------------------------------------------------------
+
+def scenario_dir():
+    return resources.files("shipland.experiments") / "scenarios"
+
+
+def list_scenarios():
+    """Names of the shipped scenarios."""
+    return sorted(p.name[:-5] for p in scenario_dir().iterdir() if p.name.endswith(".toml"))
+
+
+def _merge(base, over):
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def _raw(name_or_path, seen=()):
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.exists():
+        if not path.exists():
+            raise ScenarioError([f"scenario: file {str(path)!r} not found"])
+        text = path.read_text()
+        default_name = path.stem
+    else:
+        f = scenario_dir() / f"{name_or_path}.toml"
+        if not f.is_file():
+            raise ScenarioError([f"scenario: unknown scenario {name_or_path!r} (shipped: "
+                                 f"{', '.join(list_scenarios())}; or give a path to a .toml file)"])
+        text = f.read_text()
+        default_name = str(name_or_path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError([f"scenario: {name_or_path}: invalid TOML: {e}"]) from None
+    base = data.pop("base", None)
+    if base is not None:
+        if not isinstance(base, str) or base in seen:
+            raise ScenarioError([f"base: {base!r} is not a valid base scenario"])
+        data = _merge(_raw(base, seen + (base,)), data)
+    data.setdefault("name", default_name)
+    return data
+
+
+def parse_override(item):
+    """'a.b.c=value' -> (['a','b','c'], value) with value parsed as TOML (else a string)."""
+    if "=" not in item:
+        raise ScenarioError([f"--set: {item!r} must look like dotted.key=value"])
+    key, text = item.split("=", 1)
+    try:
+        value = tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = text
+    return key.strip().split("."), value
+
+
+def from_dict(data):
+    """Validate a raw dict into a Scenario; raises ScenarioError with all problems."""
+    errors = []
+    sc = build(Scenario, data, "", errors)
+    if errors:
+        raise ScenarioError(errors)
+    errors = structural_errors(sc)
+    if errors:
+        raise ScenarioError(errors)
+    return sc
+
+
+def load_scenario(name_or_path, overrides=()):
+    """Load a shipped scenario by name, or a TOML file by path, with ``--set`` overrides."""
+    data = _raw(name_or_path)
+    for item in overrides:
+        keys, value = parse_override(item) if isinstance(item, str) else item
+        d = data
+        for k in keys[:-1]:
+            d = d.setdefault(k, {})
+            if not isinstance(d, dict):
+                raise ScenarioError([f"--set: {'.'.join(keys)}: {k} is not a table"])
+        d[keys[-1]] = value
+    return from_dict(data)
+
+
+# --------------------------------------------------------------------------------------
+# packing into kernel inputs
+# --------------------------------------------------------------------------------------
+
+def _angles(values, order):
+    a = np.asarray(values, dtype=float)
+    return a[::-1].copy() if order == "psi,theta,phi" else a
+
+
+def to_state(sc, varrho):
+    """Initial plant state x0 (24) and the ship wave quantities (zeta, vartheta)."""
+    ini = sc.initial
+    eta_1 = _angles(ini.eta_1, ini.angle_order)
+    eta_2 = _angles(ini.eta_2, ini.angle_order)
+    if ini.eta_2_unit == "deg":
+        eta_2 = np.deg2rad(eta_2)
+    sea = sc.sea_state()
+    zeta, vartheta = sea.zeta(), sea.vartheta()
+    V_2 = np.array(ini.V_2, dtype=float)
+    Omega_2 = np.array(ini.Omega_2, dtype=float)
+    if sc.ship.initial_rates == "consistent":
+        r = consistent_rates(zeta, vartheta, varrho)
+        V_2[2] += r[0]
+        Omega_2[0] += r[1]
+        Omega_2[1] += r[2]
+    x0 = np.concatenate([ini.xi_1, ini.V_1, eta_1, ini.Omega_1, ini.xi_2, eta_2, V_2, Omega_2])
+    return x0.astype(float), zeta, vartheta
+
+
+def pack_params(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
+    """The parameter record (``PARAM_DTYPE``) of a scenario for given wave phases."""
+    from shipland.models.helicopter import hover_trim
+
+    r = np.zeros(1, dtype=L.PARAM_DTYPE).view(np.recarray)[0]
+    h, s, w, c, mi = sc.helicopter, sc.ship, sc.wind, sc.control, sc.mission
+    for name in ("m", "I_x", "I_y", "I_z", "M_a", "L_b", "l_m", "h_m", "l_t", "h_t",
+                 "C_m", "D_m", "C_t", "D_t", "g"):
+        r[name] = getattr(h, name)
+    for name in ("m_11", "m_22", "m_33", "d_11", "d_22", "d_33", "T_x", "T_y", "T_z"):
+        r[name] = getattr(s, name)
+    sea = sc.sea_state()
+    for i, (z, th, ph) in enumerate(zip(sea.zeta(), sea.vartheta(), varrho), start=1):
+        r[f"zeta_{i}"], r[f"vartheta_{i}"], r[f"varrho_{i}"] = z, th, ph
+    for name, v in zip(("d_t1", "d_t2", "d_t3", "d_s1", "d_s2", "d_s3"), s.disturbance_amplitude):
+        r[name] = v
+    r["dship_omega"] = s.disturbance_omega
+    for i, ph in enumerate(ship_phases, start=1):
+        r[f"dship_phase_{i}"] = ph
+    r["wind_base"] = w.steady
+    r["wind_c1"], r["wind_c2"], r["wind_c3"] = w.cosine
+    r["wind_omega"] = w.omega
+    r["wind_force_scale"], r["wind_torque_scale"] = w.force_scale, w.torque_scale
+    r["gust_amplitude"], r["gust_duration"], r["gust_start"] = w.gust_amplitude, w.gust_duration, w.gust_start
+    for i, v in enumerate(w.gust_direction):
+        r[f"gust_dir_{i}"] = v
+    r["turb_rate"] = sc.turbulence.rate_hz
+    # control
+    r["law"] = L.LAWS[c.law]
+    r["ideal_outer_loop"] = c.fidelity == "ideal-outer-loop"
+    robust = c.fidelity == "robust"
+    r["guard"] = robust
+    r["guard_Pi13_min"] = c.guard.Pi13_min_g * h.g
+    r["guard_tilt_max"] = math.radians(c.guard.tilt_max_deg)
+    r["limits"] = robust
+    r["T_m_min"], r["T_m_max"] = c.limits.T_m_min, c.limits.T_m_max
+    r["T_t_min"], r["T_t_max"] = -c.limits.T_t_max, c.limits.T_t_max
+    r["flap_max"] = math.radians(c.limits.flap_max_deg)
+    r["x_d"], r["y_d"], r["z_d"] = c.xi_d
+    r["psi_1d"] = c.psi_1d
+    r["filter_literal"] = c.filter_reference == "literal"
+    r["omega_n"], r["Lambda_f"], r["p_d"] = c.omega_n, c.Lambda, c.observer.p_d
+    for i in range(8):
+        j = i + 1
+        r[f"alpha_{j}"], r[f"beta_{j}"] = c.alpha[i], c.beta[i]
+        r[f"ea_{j}"] = c.m[i] / c.n[i]
+        r[f"eb_{j}"] = c.p[i] / c.q[i]
+        if j % 2 == 1:
+            r[f"ec_{j}"] = c.q[i] / c.p[i]
+    for i in range(4):
+        r[f"varpi_{i + 1}"] = c.varpi[i]
+        r[f"k_alpha_{i + 1}"] = c.finite_time.k_alpha[i]
+        r[f"k_beta_{i + 1}"] = c.finite_time.k_beta[i]
+        r[f"asmc_c_{i + 1}"] = c.adaptive_smc.c[i]
+    for j in range(1, 13):
+        r[f"lambda_{j}"] = getattr(c.observer, f"lambda_{j}")
+    r["ft_gamma"], r["ft_rho"] = c.finite_time.gamma, c.finite_time.rho
+    a = c.adaptive_smc
+    r["asmc_phi"], r["asmc_gamma_k"], r["asmc_k0"], r["asmc_use_d_hat"] = a.phi, a.gamma_k, a.k0, a.use_d_hat
+    # mission and envelope
+    r["mission"] = L.MISSIONS[mi.mode]
+    r["switch_mode"] = L.SWITCH_HOVER if mi.switch == "hover" else L.SWITCH_TIME
+    r["t_switch"] = mi.t_switch
+    r["hover_pos_tol"], r["hover_vel_tol"] = mi.hover_position_tol, mi.hover_velocity_tol
+    r["hover_att_tol"], r["z_td"] = mi.hover_attitude_tol, mi.z_touchdown
+    r["max_tilt"] = math.radians(sc.envelope.max_tilt_deg)
+    r["max_distance"] = sc.envelope.max_distance
+    f = sc.faults
+    r["fault_t0"], r["fault_thrust_mult"], r["fault_thrust_add"] = f.start, f.thrust_mult, f.thrust_add
+    r["fault_torque_mult"] = f.torque_mult
+    r["fault_torque_add_1"], r["fault_torque_add_2"], r["fault_torque_add_3"] = f.torque_add
+    r["fault_omega"] = f.omega
+    r["delay_steps"] = int(round(sc.noise.delay * sc.sim.control_rate_hz))
+    u_open = np.array(c.open_loop_u, dtype=float)
+    if c.law == "open-loop" and not np.any(u_open):
+        u_open = hover_trim(r)[0]
+    for i in range(4):
+        r[f"u_open_{i}"] = u_open[i]
+    return r
+
+
+def with_updates(sc, **sections):
+    """Copy of a scenario with whole sections replaced (``dataclasses.replace`` per section)."""
+    return replace(sc, **sections)

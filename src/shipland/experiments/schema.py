@@ -1,0 +1,162 @@
+"""Generic validation of nested frozen dataclasses from TOML-like dicts.
+
+Each leaf field is declared with :func:`spec`, which records its unit, meaning and
+allowed values. :func:`build` turns a dict into the dataclass, collecting *every*
+error (unknown key, wrong type, non-finite value, out of range, bad choice, wrong
+length) as one line naming the dotted key, the value and the rule.
+"""
+
+import math
+import typing
+from dataclasses import MISSING, dataclass, field, fields, is_dataclass
+
+
+class ScenarioError(ValueError):
+    """A scenario failed validation; ``errors`` holds one line per problem."""
+
+    def __init__(self, errors):
+        self.errors = list(errors)
+        super().__init__("\n".join(self.errors))
+
+
+def spec(default, unit="", doc="", lo=None, hi=None, lo_open=False, hi_open=False,
+         choices=None, n=None, integer=False):
+    """A validated scenario field. ``n``: length of a list field; ``integer``: whole number."""
+    meta = dict(unit=unit, doc=doc, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
+                choices=choices, n=n, integer=integer)
+    if isinstance(default, list):
+        default = tuple(default)
+    return field(default=default, metadata=meta)
+
+
+def section(cls):
+    """A nested section field (default: the section's own defaults)."""
+    return field(default_factory=cls)
+
+
+def rule_text(meta):
+    """Human-readable allowed range of a field (also used by docs/scenarios.md)."""
+    if meta["choices"] is not None:
+        return "one of " + ", ".join(repr(c) for c in meta["choices"])
+    parts = []
+    if meta["lo"] is not None:
+        parts.append(f"{'>' if meta['lo_open'] else '>='} {meta['lo']:g}")
+    if meta["hi"] is not None:
+        parts.append(f"{'<' if meta['hi_open'] else '<='} {meta['hi']:g}")
+    kind = "whole number" if meta["integer"] else "number"
+    rng = f"{kind} {' and '.join(parts)}" if parts else f"finite {kind}"
+    if meta["n"] is not None:
+        return f"list of {meta['n']} items, each a {rng}"
+    return rng
+
+
+def _check_scalar(key, value, default, meta, errors):
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            errors.append(f"{key}: {value!r} is not allowed: expected true or false")
+            return None
+        return value
+    if isinstance(default, str):
+        if not isinstance(value, str) or (meta["choices"] and value not in meta["choices"]):
+            errors.append(f"{key}: {value!r} is not allowed: expected {rule_text(meta)}")
+            return None
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        errors.append(f"{key}: {value!r} is not allowed: expected a {rule_text(meta)}")
+        return None
+    if not math.isfinite(value):
+        errors.append(f"{key}: {value!r} is not allowed: expected a finite value "
+                      f"({rule_text(meta)})")
+        return None
+    if meta["integer"] and value != int(value):
+        errors.append(f"{key}: {value!r} is not allowed: expected a {rule_text(meta)}")
+        return None
+    lo, hi = meta["lo"], meta["hi"]
+    bad = ((lo is not None and (value < lo or (meta["lo_open"] and value == lo)))
+           or (hi is not None and (value > hi or (meta["hi_open"] and value == hi))))
+    if bad:
+        errors.append(f"{key}: {value!r} is out of range: expected {rule_text(meta)}")
+        return None
+    return int(value) if isinstance(default, int) else float(value)
+
+
+def _check_value(key, value, default, meta, errors):
+    if isinstance(default, tuple):
+        if not isinstance(value, (list, tuple)) or len(value) != meta["n"]:
+            errors.append(f"{key}: {value!r} is not allowed: expected {rule_text(meta)}")
+            return None
+        item_meta = dict(meta, n=None)
+        out = [_check_scalar(f"{key}[{i}]", v, default[0], item_meta, errors)
+               for i, v in enumerate(value)]
+        return None if any(o is None for o in out) else tuple(out)
+    return _check_scalar(key, value, default, meta, errors)
+
+
+def build(cls, data, prefix, errors):
+    """Build dataclass ``cls`` from ``data``; problems are appended to ``errors``."""
+    if not isinstance(data, dict):
+        errors.append(f"{prefix or 'scenario'}: expected a table of keys, got {data!r}")
+        data = {}
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in fields(cls)}
+    for key in data:
+        if key not in names:
+            where = f"{prefix}.{key}" if prefix else key
+            errors.append(f"{where}: unknown key (allowed: {', '.join(sorted(names))})")
+    values = {}
+    for f in fields(cls):
+        key = f"{prefix}.{f.name}" if prefix else f.name
+        if is_dataclass(hints[f.name]):
+            values[f.name] = build(hints[f.name], data.get(f.name, {}), key, errors)
+            continue
+        default = f.default if f.default is not MISSING else None
+        if f.name not in data:
+            values[f.name] = default
+            continue
+        v = _check_value(key, data[f.name], default, f.metadata, errors)
+        values[f.name] = default if v is None else v
+    return cls(**values)
+
+
+def to_dict(obj):
+    """Dataclass -> nested dict of plain TOML values."""
+    out = {}
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        out[f.name] = to_dict(v) if is_dataclass(v) else (list(v) if isinstance(v, tuple) else v)
+    return out
+
+
+def iter_fields(cls, prefix=""):
+    """Yield (dotted key, default, metadata) for every leaf field (docs and tests)."""
+    hints = typing.get_type_hints(cls)
+    for f in fields(cls):
+        key = f"{prefix}.{f.name}" if prefix else f.name
+        if is_dataclass(hints[f.name]):
+            yield from iter_fields(hints[f.name], key)
+        else:
+            yield key, f.default, f.metadata
+
+
+def _toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return repr(v)
+
+
+def to_toml(d, prefix=""):
+    """Nested dict -> TOML text (scalars first, then sub-tables)."""
+    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    for k, v in d.items():
+        if isinstance(v, dict):
+            name = f"{prefix}.{k}" if prefix else k
+            lines += ["", f"[{name}]", to_toml(v, name)]
+    return "\n".join(lines)
+
+
+__all__ = ["ScenarioError", "spec", "section", "build", "to_dict", "to_toml", "iter_fields",
+           "rule_text", "dataclass"]

@@ -1,0 +1,60 @@
+"""Relative motion of helicopter and ship (Eq. 7) and the ship-state reconstruction (Remark 4).
+
+Definitions (all inertial unless noted): xi = xi_1 - xi_2, V = V_1 - R_t2 V_2,
+eta = eta_1 - eta_2 = [phi, theta, psi], eta_dot = R_r1 Omega_1 - R_r2 Omega_2,
+Omega = Omega_1 - R_r1^-1 R_r2 Omega_2 (helicopter body frame).
+
+Plant state layout (24): [xi_1, V_1, eta_1, Omega_1, xi_2, eta_2, V_2, Omega_2]
+(``shipland.sim.layout.X_NAMES``).
+"""
+
+import numba
+
+from shipland.models.rotations import R_r, R_r_inv, R_t, cross, matTvec, matvec
+
+
+@numba.njit(cache=True, nogil=True)
+def ship_inertial_acceleration(x2, acc_body):
+    """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [REVIEW 2.5]; acc_body = [V_2_dot, Omega_2_dot]."""
+    c = cross((x2[9], x2[10], x2[11]), (x2[6], x2[7], x2[8]))
+    return matvec(R_t((x2[3], x2[4], x2[5])), (c[0] + acc_body[0], c[1] + acc_body[1],
+                                               c[2] + acc_body[2]))
+
+
+@numba.njit(cache=True, nogil=True)
+def relative_state(x, out):
+    """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state x (24)."""
+    eta1 = (x[6], x[7], x[8])
+    eta2 = (x[15], x[16], x[17])
+    V2i = matvec(R_t(eta2), (x[18], x[19], x[20]))
+    e1 = matvec(R_r(eta1), (x[9], x[10], x[11]))
+    e2 = matvec(R_r(eta2), (x[21], x[22], x[23]))
+    for i in range(3):
+        out[i] = x[i] - x[12 + i]  # Eq. (7): xi = xi_1 - xi_2
+        out[3 + i] = x[3 + i] - V2i[i]  # Eq. (7): V = V_1 - R_t2 V_2
+        out[6 + i] = x[6 + i] - x[15 + i]  # Eq. (7): eta = eta_1 - eta_2
+        out[9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2
+
+
+@numba.njit(cache=True, nogil=True)
+def relative_Omega(x):
+    """Omega = Omega_1 - R_r12 Omega_2 with R_r12 = R_r1^-1 R_r2 [Eq. 7], helicopter body frame."""
+    e2 = matvec(R_r((x[15], x[16], x[17])), (x[21], x[22], x[23]))
+    o = matvec(R_r_inv((x[6], x[7], x[8])), e2)
+    return x[9] - o[0], x[10] - o[1], x[11] - o[2]
+
+
+@numba.njit(cache=True, nogil=True)
+def reconstruct_ship(x1, rel, out):
+    """Remark 4: ship state [xi_2, eta_2, V_2, Omega_2] (12) from the helicopter state
+    x1 (12) and the relative measurement rel = [xi, V, eta, eta_dot] (12)."""
+    for i in range(3):
+        out[i] = x1[i] - rel[i]
+        out[3 + i] = x1[6 + i] - rel[6 + i]
+    eta2 = (out[3], out[4], out[5])
+    v2 = matTvec(R_t(eta2), (x1[3] - rel[3], x1[4] - rel[4], x1[5] - rel[5]))  # V_2 = R_t2^T (V_1 - V)
+    e1 = matvec(R_r((x1[6], x1[7], x1[8])), (x1[9], x1[10], x1[11]))
+    o2 = matvec(R_r_inv(eta2), (e1[0] - rel[9], e1[1] - rel[10], e1[2] - rel[11]))
+    for i in range(3):
+        out[6 + i] = v2[i]  # Omega_2 = R_r2^-1 (R_r1 Omega_1 - eta_dot)
+        out[9 + i] = o2[i]

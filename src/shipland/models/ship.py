@@ -1,0 +1,97 @@
+"""Ship kinematics (Eq. 5), dynamics (Eq. 6) and sea states (Table 2).
+
+Surge, sway and yaw follow Fossen's 3-DOF vessel model with the Table 1
+parameters; heave, roll and pitch are acceleration-level sinusoids
+zeta_i sin(vartheta_i t + varrho_i) built from the Table 2 displacement
+amplitudes A_i and frequencies f_i: vartheta = 2 pi f, zeta = A vartheta^2
+(angles in rad). Ship body-frame velocities V_2 = [u2, v2, w2], Omega_2 = [p2, q2, r2].
+
+Ship state (12): [xi_2 (3, inertial), eta_2 (3), V_2 (3, body), Omega_2 (3, body)].
+"""
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from shipland.models.rotations import R_r, R_t, matvec
+
+
+@dataclass(frozen=True)
+class SeaState:
+    """Displacement amplitudes and frequencies of ship motion (Table 2).
+
+    heave_amplitude [m], roll/pitch amplitudes [deg], frequencies [Hz].
+    """
+
+    heave_amplitude: float
+    roll_amplitude_deg: float
+    pitch_amplitude_deg: float
+    heave_frequency_hz: float
+    roll_frequency_hz: float
+    pitch_frequency_hz: float
+
+    def vartheta(self):
+        """Angular frequencies [heave, roll, pitch] in rad/s: vartheta = 2 pi f."""
+        return 2 * np.pi * np.array([self.heave_frequency_hz, self.roll_frequency_hz,
+                                     self.pitch_frequency_hz])
+
+    def zeta(self):
+        """Acceleration amplitudes [heave m/s^2, roll rad/s^2, pitch rad/s^2]: zeta = A vartheta^2."""
+        A = np.array([self.heave_amplitude, np.deg2rad(self.roll_amplitude_deg),
+                      np.deg2rad(self.pitch_amplitude_deg)])
+        return A * self.vartheta() ** 2
+
+
+#: Table 2 of the paper (sea states 2 and 6).
+SEA_STATES = {
+    2: SeaState(0.137, 0.216, 0.399, 0.082, 0.114, 0.086),
+    6: SeaState(1.652, 2.59, 4.791, 0.082, 0.114, 0.086),
+}
+
+
+def consistent_rates(zeta, vartheta, varrho):
+    """Initial heave/roll/pitch rates -(zeta/vartheta) cos(varrho) that remove the secular drift.
+
+    DEVIATION: the paper starts the ship with zero rates, which with random phases
+    makes heave, roll and pitch drift linearly (REVIEW 2.6). This is the default;
+    the paper's zero rates remain available (ship.initial_rates = "zero").
+    Test: tests/physics/test_ship.py::test_consistent_rates_no_drift.
+    """
+    return -(np.asarray(zeta) / np.asarray(vartheta)) * np.cos(varrho)
+
+
+@numba.njit(cache=True, nogil=True)
+def ship_accelerations(t, x2, p):
+    """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
+
+    x2 = [xi_2, eta_2, V_2, Omega_2] (12). The bounded disturbances d_t, d_s are
+    sinusoids of amplitude d_t1.. and frequency dship_omega (0 by default).
+    """
+    u2, v2, r2 = x2[6], x2[7], x2[11]
+    ws = p.dship_omega * t
+    return (
+        (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + p.T_x / p.m_11
+        + p.d_t1 * np.sin(ws + p.dship_phase_1) / p.m_11,  # Eq. (6)
+        -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + p.T_y / p.m_22
+        + p.d_t2 * np.sin(ws + p.dship_phase_2) / p.m_22,  # Eq. (6)
+        p.zeta_1 * np.sin(p.vartheta_1 * t + p.varrho_1) + p.d_t3 * np.sin(ws + p.dship_phase_3),  # Eq. (6)
+        p.zeta_2 * np.sin(p.vartheta_2 * t + p.varrho_2) + p.d_s1 * np.sin(ws + p.dship_phase_4),  # Eq. (6)
+        p.zeta_3 * np.sin(p.vartheta_3 * t + p.varrho_3) + p.d_s2 * np.sin(ws + p.dship_phase_5),  # Eq. (6)
+        ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + p.T_z / p.m_33
+        + p.d_s3 * np.sin(ws + p.dship_phase_6) / p.m_33,  # Eq. (6)
+    )
+
+
+@numba.njit(cache=True, nogil=True)
+def ship_rhs(t, x2, p, out):
+    """Derivative of the 12-element ship state [Eqs. 5, 6], written into ``out``."""
+    eta2 = (x2[3], x2[4], x2[5])
+    v = matvec(R_t(eta2), (x2[6], x2[7], x2[8]))  # Eq. (5): xi_2_dot = R_t2 V_2
+    e = matvec(R_r(eta2), (x2[9], x2[10], x2[11]))  # Eq. (5): eta_2_dot = R_r2 Omega_2
+    acc = ship_accelerations(t, x2, p)
+    for i in range(3):
+        out[i] = v[i]
+        out[3 + i] = e[i]
+    for i in range(6):
+        out[6 + i] = acc[i]

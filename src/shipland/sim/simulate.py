@@ -1,0 +1,126 @@
+"""``simulate``: scenario -> per-run realisations -> compiled engine (threads) -> SimResult.
+
+Randomness: run ``i`` of root seed ``S`` gets ``SeedSequence(S, spawn_key=(i,))``, the
+same child as ``SeedSequence(S).spawn(N)[i]`` for any N. Its children are the
+independent streams for waves, turbulence, sensor noise, dispersion and ship
+disturbances. So run i is identical whatever the batch size, chunking or workers.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+import os
+
+import numpy as np
+
+from shipland.disturbances.turbulence import turbulence_realization
+from shipland.experiments.scenario import pack_params, to_state
+from shipland.sim import layout as L
+from shipland.sim.engine import batch_kernel
+from shipland.sim.result import SimResult
+
+STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = range(5)
+
+
+def run_seed(root_seed, run):
+    """The SeedSequence of run ``run`` under ``root_seed``."""
+    return np.random.SeedSequence(int(root_seed), spawn_key=(int(run),))
+
+
+def realize(sc, run, root_seed=None):
+    """Per-run kernel inputs: (params record, x0, turbulence (n, 6), noise (n, 9))."""
+    root_seed = sc.sim.seed if root_seed is None else root_seed
+    streams = [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(5)]
+    varrho = (streams[STREAM_WAVES].uniform(0.0, 2 * np.pi, 3) if sc.ship.random_phases
+              else np.array(sc.ship.phases, dtype=float))
+    ship_phases = streams[STREAM_SHIP].uniform(0.0, 2 * np.pi, 6)
+    p = pack_params(sc, varrho, ship_phases)
+    x0 = to_state(sc, varrho)[0]
+    d = sc.dispersion
+    g = streams[STREAM_DISPERSION]
+    x0[0:3] += g.normal(0.0, 1.0, 3) * d.initial_position_std
+    x0[3:6] += g.normal(0.0, 1.0, 3) * d.initial_velocity_std
+    x0[6:9] += g.normal(0.0, 1.0, 3) * d.initial_attitude_std
+    for names, pct in ((("m",), d.mass_pct), (("I_x", "I_y", "I_z"), d.inertia_pct),
+                       (("C_m", "D_m", "C_t", "D_t", "M_a", "L_b"), d.rotor_pct)):
+        factors = 1.0 + g.uniform(-1.0, 1.0, len(names)) * pct / 100.0
+        for name, f in zip(names, factors):
+            p[name] *= f
+    tu = sc.turbulence
+    if tu.enabled and any(tu.sigma):
+        scale = np.array([tu.translational_scale] * 3 + [tu.rotational_scale] * 3)
+        turb = turbulence_realization(streams[STREAM_TURBULENCE], sc.sim.duration, tu.rate_hz,
+                                      np.array(tu.sigma) * scale, tu.length_scale, tu.V_wind,
+                                      tu.normalization)
+    else:
+        turb = np.zeros((0, 6))
+    nz = sc.noise
+    if nz.position_std > 0 or nz.velocity_std > 0 or nz.attitude_std > 0:
+        n = int(round(sc.sim.duration * sc.sim.control_rate_hz)) + 2
+        std = np.repeat([nz.position_std, nz.velocity_std, nz.attitude_std], 3)
+        noise = streams[STREAM_NOISE].standard_normal((n, 9)) * std
+    else:
+        noise = np.zeros((0, 9))
+    return p, x0, turb, noise
+
+
+def _stack(arrays, width):
+    n = max(a.shape[0] for a in arrays)
+    out = np.zeros((len(arrays), n, width))
+    for i, a in enumerate(arrays):
+        out[i, :a.shape[0]] = a
+        if 0 < a.shape[0] < n:
+            out[i, a.shape[0]:] = a[-1]
+    return out
+
+
+def default_threads():
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
+
+
+def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, log=True,
+             threads=None):
+    """Simulate runs of a scenario and return a :class:`SimResult`.
+
+    Parameters
+    ----------
+    scenario : Scenario (see ``load_scenario``).
+    runs : sequence of run indices (default ``range(n_runs)``); run i's randomness
+        depends only on (root_seed, i).
+    root_seed : root seed (default ``scenario.sim.seed``).
+    controller : None for the built-in controllers (``scenario.control.law``), or a
+        numba-compiled ``control_step(t, c, y, p, u, h)`` (docs/controllers.md).
+    log : record time series at ``sim.log_rate_hz`` (False: summaries only, faster).
+    threads : worker threads (default: all cores); results do not depend on it.
+    """
+    sc = scenario
+    runs = list(range(n_runs) if runs is None else runs)
+    root_seed = sc.sim.seed if root_seed is None else int(root_seed)
+    real = [realize(sc, i, root_seed) for i in runs]
+    N = len(runs)
+    P = np.array([r[0] for r in real], dtype=L.PARAM_DTYPE)
+    X0 = np.array([r[1] for r in real])
+    turb = _stack([r[2] for r in real], 6)
+    noise = _stack([r[3] for r in real], 9)
+    C = np.zeros((N, L.N_C))
+    n_steps, h = sc.n_steps, sc.sim.dt
+    log_every = sc.log_every if log else 0
+    n_rows = n_steps // log_every + 1 if log else 0
+    logs = np.zeros((N, n_rows, L.N_LOG))
+    summaries = np.zeros((N, L.N_S))
+    n_logged = np.zeros(N, dtype=np.int64)
+
+    kernel = batch_kernel(controller)
+
+    def work(lo, hi):
+        args = (0.0, X0[lo:hi], C[lo:hi], P[lo:hi], turb[lo:hi], noise[lo:hi], n_steps, h,
+                sc.ctrl_every, log_every, logs[lo:hi], summaries[lo:hi], n_logged[lo:hi])
+        kernel(*args)
+
+    k = min(N, threads or default_threads())
+    if k <= 1:
+        work(0, N)
+    else:
+        bounds = np.linspace(0, N, k + 1).astype(int)
+        with ThreadPoolExecutor(k) as ex:
+            list(ex.map(lambda ab: work(*ab), zip(bounds[:-1], bounds[1:])))
+    return SimResult(scenario=sc, runs=np.array(runs), root_seed=root_seed, summaries=summaries,
+                     logs=logs, n_logged=n_logged, params=P, controller_state=C)
