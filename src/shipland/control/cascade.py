@@ -6,7 +6,8 @@ A controller is a compiled function ``control_step(t, c, y, p, u)``:
 * ``c``  the controller's whole state (float64, layout ``shipland.sim.layout.C_*``),
   updated in place: observers, command filter, phase, diagnostics. Nothing is
   hidden elsewhere, so the engine can log and restart it;
-* ``y``  the measurement (30): plant state x (24) + ship body accelerations (6);
+* ``y``  the measurement (42): plant state x (24), ship body accelerations (6) and the
+  relative state [xi, V, eta, eta_dot] (12) (``layout.Y_*``);
 * ``p``  the frozen parameter record (``PARAM_DTYPE``);
 * ``u``  output: rotor inputs [T_m, T_t, a_s, b_s] (4).
 
@@ -22,13 +23,13 @@ from shipland.control.command_filter import command_filter_step
 from shipland.control.ntsm import adaptive_smc, adaptive_smc_k_dot, finite_time, ntsm_fixed_time
 from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
 from shipland.models.helicopter import allocate, tau_gamma_of
-from shipland.models.relative import relative_state, ship_inertial_acceleration
+from shipland.models.relative import ship_inertial_acceleration
 from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matvec
 from shipland.sim.layout import (
     C_D_HAT_F, C_D_HAT_T, C_ETA_D, C_INIT, C_KHAT, C_PHASE, C_PI, C_S, C_SAT, C_T_SWITCH,
     C_TAU_G, C_X1, C_X2, C_Z1, C_Z2, C_Z3, C_Z4, C_Z5, C_Z6, C_Z7, C_Z8, LAW_ASMC,
     LAW_FINITE_TIME, LAW_FIXED_TIME, LAW_OPEN_LOOP, MISSION_APPROACH, MISSION_DESCENT,
-    SWITCH_HOVER,
+    SWITCH_HOVER, C_X2_DOT, Y_ACC, Y_REL,
 )
 
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
@@ -80,12 +81,11 @@ def thrust_guard(Pi, p):
     demand points the thrust downwards (Pi_13 < 0) and the truth cascade diverges.
     Test: tests/control/test_cascade.py::test_guard_bounds_tilt_and_floor.
     """
-    Pi[2] = max(Pi[2], p.guard_Pi13_min)
+    Pi_3 = max(Pi[2], p.guard_Pi13_min)
     h = np.sqrt(Pi[0] ** 2 + Pi[1] ** 2)
-    h_max = Pi[2] * np.tan(p.guard_tilt_max)
-    if h > h_max:
-        Pi[0] *= h_max / h
-        Pi[1] *= h_max / h
+    h_max = Pi_3 * np.tan(p.guard_tilt_max)
+    f = h_max / h if h > h_max else 1.0
+    return Pi[0] * f, Pi[1] * f, Pi_3
 
 
 @numba.njit(cache=True, nogil=True)
@@ -130,20 +130,20 @@ def apply_limits(u, p, h, c):
 @numba.njit(cache=True, nogil=True)
 def rpc_step(t, c, y, p, u, h):
     """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
-    rel = np.empty(12)
-    relative_state(y[:24], rel)
-    a2 = ship_inertial_acceleration(y[12:24], y[24:30])
+    rel = y[Y_REL:Y_REL + 12]
+    a2 = ship_inertial_acceleration(y[12:24], y[Y_ACC:Y_ACC + 6])
     eta1 = (y[6], y[7], y[8])
     Om1 = (y[9], y[10], y[11])
     # outer loop, Eq. (8): dxi_ddot = F1 + Pi1 + d1
     e = (rel[0] - p.x_d, rel[1] - p.y_d, rel[2] - p.z_d)
     v = (rel[3], rel[4], rel[5])
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    Pi1 = np.empty(3)
-    for i in range(3):
-        Pi1[i], c[C_S + i] = axis_law(GROUP_POSITION, i, e[i], v[i], F1[i], c[C_Z2 + i], c, p, h)
+    P0, c[C_S] = axis_law(GROUP_POSITION, 0, e[0], v[0], F1[0], c[C_Z2], c, p, h)
+    P1, c[C_S + 1] = axis_law(GROUP_POSITION, 1, e[1], v[1], F1[1], c[C_Z2 + 1], c, p, h)
+    P2, c[C_S + 2] = axis_law(GROUP_POSITION, 2, e[2], v[2], F1[2], c[C_Z2 + 2], c, p, h)
+    Pi1 = (P0, P1, P2)
     if p.guard > 0.5:
-        thrust_guard(Pi1, p)
+        Pi1 = thrust_guard(Pi1, p)
     nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
     T_m = p.m * nP  # Eq. (20)
     sp, cp = np.sin(p.psi_1d), np.cos(p.psi_1d)
@@ -159,36 +159,37 @@ def rpc_step(t, c, y, p, u, h):
             X2[i] = 0.0
     X1_k = (X1[0], X1[1], X1[2])
     X2_k = (X2[0], X2[1], X2[2])
-    X2_dot = np.empty(3)
-    command_filter_step(X1, X2, np.array(eta_d), p.omega_n, p.Lambda_f, h, X1, X2, X2_dot)
+    X2_dot = c[C_X2_DOT:C_X2_DOT + 3]
+    command_filter_step(X1, X2, eta_d, p.omega_n, p.Lambda_f, h, X1, X2, X2_dot)
     ref = eta_d if p.filter_literal > 0.5 else X1_k
     # inner loop, Eq. (9): deta_ddot = F2 + Pi2 + d2
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
     F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
     meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
-    Pi2 = np.empty(3)
-    for i in range(3):
-        Pi2[i], c[C_S + 3 + i] = axis_law(GROUP_ATTITUDE, 3 + i, eta1[i] - ref[i], meas2[i],
-                                          F2[i], c[C_Z4 + i], c, p, h)
+    Q0, c[C_S + 3] = axis_law(GROUP_ATTITUDE, 3, eta1[0] - ref[0], meas2[0], F2[0], c[C_Z4], c, p, h)
+    Q1, c[C_S + 4] = axis_law(GROUP_ATTITUDE, 4, eta1[1] - ref[1], meas2[1], F2[1], c[C_Z4 + 1], c, p, h)
+    Q2, c[C_S + 5] = axis_law(GROUP_ATTITUDE, 5, eta1[2] - ref[2], meas2[2], F2[2], c[C_Z4 + 2], c, p, h)
+    Pi2 = (Q0, Q1, Q2)
     allocate(T_m, torque_from_Pi(Pi2, eta1, p), p, u)
     apply_limits(u, p, h, c)
     # observers (11), (12) with the realised inputs
-    R1 = R_t(eta1)
-    known1 = np.empty(3)
-    for i in range(3):
-        thrust_i = Pi1[i] if p.ideal_outer_loop > 0.5 else u[0] / p.m * R1[i][2]
-        known1[i] = F1[i] + thrust_i
+    if p.ideal_outer_loop > 0.5:
+        thrust = Pi1
+    else:
+        R1 = R_t(eta1)
+        thrust = (u[0] / p.m * R1[0][2], u[0] / p.m * R1[1][2], u[0] / p.m * R1[2][2])
+    known1 = (F1[0] + thrust[0], F1[1] + thrust[1], F1[2] + thrust[2])
     if c[C_INIT] < 0.5:
         for i in range(3):
             c[C_Z1 + i] = v[i]
             c[C_Z3 + i] = meas2[i]
     tau_real = tau_gamma_of(u, p)
     Pi2_real = Pi_from_torque(tau_real, W, p)
-    known2 = np.array((F2[0] + Pi2_real[0], F2[1] + Pi2_real[1], F2[2] + Pi2_real[2]))
+    known2 = (F2[0] + Pi2_real[0], F2[1] + Pi2_real[1], F2[2] + Pi2_real[2])
     z1, z2 = c[C_Z1:C_Z1 + 3], c[C_Z2:C_Z2 + 3]
-    ftdo_vector_step(z1, z2, np.array(v), known1, p.lambda_1, p.lambda_2, p.lambda_3, p.p_d, h, z1, z2)  # Eq. (11)
+    ftdo_vector_step(z1, z2, v, known1, p.lambda_1, p.lambda_2, p.lambda_3, p.p_d, h, z1, z2)  # Eq. (11)
     z3, z4 = c[C_Z3:C_Z3 + 3], c[C_Z4:C_Z4 + 3]
-    ftdo_vector_step(z3, z4, np.array(meas2), known2, p.lambda_4, p.lambda_5, p.lambda_6, p.p_d, h, z3, z4)  # Eq. (12)
+    ftdo_vector_step(z3, z4, meas2, known2, p.lambda_4, p.lambda_5, p.lambda_6, p.p_d, h, z3, z4)  # Eq. (12)
     for i in range(3):
         c[C_ETA_D + i] = eta_d[i]
         c[C_PI + i] = Pi1[i]
@@ -200,9 +201,8 @@ def rpc_step(t, c, y, p, u, h):
 @numba.njit(cache=True, nogil=True)
 def rac_step(t, c, y, p, u, h):
     """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
-    rel = np.empty(12)
-    relative_state(y[:24], rel)
-    a2 = ship_inertial_acceleration(y[12:24], y[24:30])
+    rel = y[Y_REL:Y_REL + 12]
+    a2 = ship_inertial_acceleration(y[12:24], y[Y_ACC:Y_ACC + 6])
     eta1, Om1 = (y[6], y[7], y[8]), (y[9], y[10], y[11])
     eta2, Om2 = (y[15], y[16], y[17]), (y[21], y[22], y[23])
     # altitude, Eq. (29): dz_ddot = F3 + Pi3 + d3
@@ -217,15 +217,15 @@ def rac_step(t, c, y, p, u, h):
     W2 = R_r(eta2)
     eta2_dot = matvec(W2, Om2)
     s1 = matvec(R_r_dot(eta2, eta2_dot), Om2)
-    s2 = matvec(W2, (y[27], y[28], y[29]))
+    s2 = matvec(W2, (y[Y_ACC + 3], y[Y_ACC + 4], y[Y_ACC + 5]))
     F4 = (Fa[0] - s1[0] - s2[0], Fa[1] - s1[1] - s2[1], Fa[2] - s1[2] - s2[2])  # Eq. (30)
     if c[C_INIT] < 0.5:
         for i in range(3):
             c[C_Z7 + i] = rel[9 + i]
-    Pi4 = np.empty(3)
-    for i in range(3):
-        Pi4[i], c[C_S + 3 + i] = axis_law(GROUP_REL_ATTITUDE, 3 + i, rel[6 + i], rel[9 + i], F4[i],
-                                          c[C_Z8 + i], c, p, h)
+    Q0, c[C_S + 3] = axis_law(GROUP_REL_ATTITUDE, 3, rel[6], rel[9], F4[0], c[C_Z8], c, p, h)
+    Q1, c[C_S + 4] = axis_law(GROUP_REL_ATTITUDE, 4, rel[7], rel[10], F4[1], c[C_Z8 + 1], c, p, h)
+    Q2, c[C_S + 5] = axis_law(GROUP_REL_ATTITUDE, 5, rel[8], rel[11], F4[2], c[C_Z8 + 2], c, p, h)
+    Pi4 = (Q0, Q1, Q2)
     allocate(T_m, torque_from_Pi(Pi4, eta1, p), p, u)
     apply_limits(u, p, h, c)
     # observers (31), (32) with the realised inputs
@@ -233,7 +233,7 @@ def rac_step(t, c, y, p, u, h):
                                         p.lambda_7, p.lambda_8, p.lambda_9, p.p_d, h)  # Eq. (31)
     tau_real = tau_gamma_of(u, p)
     Pi4_real = Pi_from_torque(tau_real, W1, p)
-    known = np.array((F4[0] + Pi4_real[0], F4[1] + Pi4_real[1], F4[2] + Pi4_real[2]))
+    known = (F4[0] + Pi4_real[0], F4[1] + Pi4_real[1], F4[2] + Pi4_real[2])
     z7, z8 = c[C_Z7:C_Z7 + 3], c[C_Z8:C_Z8 + 3]
     ftdo_vector_step(z7, z8, rel[9:12], known, p.lambda_10, p.lambda_11, p.lambda_12, p.p_d, h, z7, z8)  # Eq. (32)
     for i in range(3):
@@ -251,8 +251,7 @@ def rac_step(t, c, y, p, u, h):
 @numba.njit(cache=True, nogil=True)
 def hover_reached(y, c, p):
     """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7)."""
-    rel = np.empty(12)
-    relative_state(y[:24], rel)
+    rel = y[Y_REL:Y_REL + 12]
     e = np.sqrt((rel[0] - p.x_d) ** 2 + (rel[1] - p.y_d) ** 2 + (rel[2] - p.z_d) ** 2)
     v = np.sqrt(rel[3] ** 2 + rel[4] ** 2 + rel[5] ** 2)
     a = 0.0
@@ -287,8 +286,7 @@ def builtin_control(t, c, y, p, u, h):
             # continuous hand-over: RAC observers start from the RPC estimates
             c[C_PHASE] = 1.0
             c[C_T_SWITCH] = t
-            rel = np.empty(12)
-            relative_state(y[:24], rel)
+            rel = y[Y_REL:Y_REL + 12]
             c[C_Z5] = rel[5]
             c[C_Z6] = c[C_Z2 + 2]
             for i in range(3):

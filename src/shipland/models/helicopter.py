@@ -19,7 +19,8 @@ from shipland.models.rotations import R_r, R_t, cross, matvec
 @numba.njit(cache=True, nogil=True)
 def rotor_torque(T, C, D):
     """Rotor reaction torque tau_i = C_i |T_i|^1.5 + D_i  [Eq. 3]."""
-    return C * np.abs(T) ** 1.5 + D  # Eq. (3)
+    a = abs(T)
+    return C * a * np.sqrt(a) + D  # Eq. (3): |T|^1.5 = |T| sqrt|T|
 
 
 @numba.njit(cache=True, nogil=True)

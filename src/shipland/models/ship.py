@@ -65,22 +65,31 @@ def consistent_rates(zeta, vartheta, varrho):
 def ship_accelerations(t, x2, p):
     """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
 
-    x2 = [xi_2, eta_2, V_2, Omega_2] (12). The bounded disturbances d_t, d_s are
-    sinusoids of amplitude d_t1.. and frequency dship_omega (0 by default).
+    x2 = [xi_2, eta_2, V_2, Omega_2] (12).
     """
     u2, v2, r2 = x2[6], x2[7], x2[11]
-    ws = p.dship_omega * t
+    d = ship_disturbance(t, p)
     return (
-        (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + p.T_x / p.m_11
-        + p.d_t1 * np.sin(ws + p.dship_phase_1) / p.m_11,  # Eq. (6)
-        -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + p.T_y / p.m_22
-        + p.d_t2 * np.sin(ws + p.dship_phase_2) / p.m_22,  # Eq. (6)
-        p.zeta_1 * np.sin(p.vartheta_1 * t + p.varrho_1) + p.d_t3 * np.sin(ws + p.dship_phase_3),  # Eq. (6)
-        p.zeta_2 * np.sin(p.vartheta_2 * t + p.varrho_2) + p.d_s1 * np.sin(ws + p.dship_phase_4),  # Eq. (6)
-        p.zeta_3 * np.sin(p.vartheta_3 * t + p.varrho_3) + p.d_s2 * np.sin(ws + p.dship_phase_5),  # Eq. (6)
-        ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + p.T_z / p.m_33
-        + p.d_s3 * np.sin(ws + p.dship_phase_6) / p.m_33,  # Eq. (6)
+        (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
+        -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
+        p.zeta_1 * np.sin(p.vartheta_1 * t + p.varrho_1) + d[2],  # Eq. (6): heave
+        p.zeta_2 * np.sin(p.vartheta_2 * t + p.varrho_2) + d[3],  # Eq. (6): roll
+        p.zeta_3 * np.sin(p.vartheta_3 * t + p.varrho_3) + d[4],  # Eq. (6): pitch
+        ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
     )
+
+
+@numba.njit(cache=True, nogil=True)
+def ship_disturbance(t, p):
+    """Bounded ship disturbances [d_t1, d_t2, d_t3, d_s1, d_s2, d_s3] of Eq. (6):
+    sinusoids of amplitude d_* and frequency dship_omega with seeded phases (0 by default)."""
+    if p.d_t1 == 0.0 and p.d_t2 == 0.0 and p.d_t3 == 0.0 and p.d_s1 == 0.0 and p.d_s2 == 0.0 \
+            and p.d_s3 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    ws = p.dship_omega * t
+    return (p.d_t1 * np.sin(ws + p.dship_phase_1), p.d_t2 * np.sin(ws + p.dship_phase_2),
+            p.d_t3 * np.sin(ws + p.dship_phase_3), p.d_s1 * np.sin(ws + p.dship_phase_4),
+            p.d_s2 * np.sin(ws + p.dship_phase_5), p.d_s3 * np.sin(ws + p.dship_phase_6))
 
 
 @numba.njit(cache=True, nogil=True)

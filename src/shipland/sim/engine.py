@@ -26,11 +26,11 @@ from shipland.models.relative import relative_state
 from shipland.models.rotations import R_r, R_t, matvec
 from shipland.models.ship import ship_accelerations, ship_rhs
 from shipland.sim.layout import (
-    C_ETA_D, C_PHASE, C_PI, C_SAT, C_T_SWITCH, C_TAU_G, C_USER, L_DIAG, L_PHASE, L_REL, L_T,
+    C_DIAG_END, C_ETA_D, C_PHASE, C_PI, C_SAT, C_T_SWITCH, C_TAU_G, L_DIAG, L_PHASE, L_REL, L_T,
     L_TRUE_D, L_U, L_W, L_X, MISSION_APPROACH, N_X, N_Y, S_INFO, S_PEAK_TAU_X,
     S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END, S_T_SWITCH, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X,
     S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED, STATUS_LEFT_ENVELOPE, STATUS_RUNNING,
-    STATUS_TIMEOUT, STATUS_TOUCHDOWN,
+    STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL,
 )
 
 INFO_DISTANCE = 24  # S_INFO code: relative distance beyond p.max_distance
@@ -136,17 +136,19 @@ def true_lumped_disturbances(x, u, w, p, out):
 
 @numba.njit(cache=True, nogil=True)
 def measure(t, x, p, noise, k_ctrl, y):
-    """Measurement y = [x (24), ship body accelerations (6)], plus optional sensor noise
-    on the helicopter position, velocity and attitude (noise rows per control sample)."""
+    """Measurement y = [x (24), ship body accelerations (6), relative state (12)], with
+    optional sensor noise on the helicopter position, velocity and attitude (one noise
+    row per control sample), so the relative measurement carries the noise too."""
     for i in range(N_X):
         y[i] = x[i]
-    acc = ship_accelerations(t, x[12:24], p)
-    for i in range(6):
-        y[N_X + i] = acc[i]
     if noise.shape[0] > 0:
         k = min(k_ctrl, noise.shape[0] - 1)
         for i in range(9):
             y[i] += noise[k, i]
+    acc = ship_accelerations(t, x[12:24], p)
+    for i in range(6):
+        y[Y_ACC + i] = acc[i]
+    relative_state(y[:N_X], y[Y_REL:Y_REL + 12])
 
 
 def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
@@ -206,7 +208,7 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
             true_lumped_disturbances(x, ua, w, p, dtrue)
             for i in range(6):
                 row[L_TRUE_D + i] = dtrue[i]
-            d = c[C_ETA_D:C_USER]
+            d = c[C_ETA_D:C_DIAG_END]
             for i in range(d.shape[0]):
                 row[L_DIAG + i] = d[i]
             n_log += 1

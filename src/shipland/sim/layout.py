@@ -55,8 +55,11 @@ X_NAMES = ([f"xi_1_{a}" for a in "xyz"] + [f"V_1_{a}" for a in "xyz"]
            + [f"xi_2_{a}" for a in "xyz"] + [f"eta_2_{a}" for a in ("phi", "theta", "psi")]
            + [f"V_2_{a}" for a in "xyz"] + [f"Omega_2_{a}" for a in "xyz"])
 
-# --- measurement y (30) = x (24) + ship body accelerations [V_2_dot, Omega_2_dot] --------
-N_Y = 30
+# --- measurement y (42) = x (24) + ship body accelerations [V_2_dot, Omega_2_dot] (6)
+#     + relative state [xi, V, eta, eta_dot] (12) computed from the (noisy) x -------------
+Y_ACC = 24
+Y_REL = 30
+N_Y = 42
 N_U = 4  # rotor inputs [T_m, T_t, a_s, b_s]
 N_W = 6  # disturbances [d_f (3, inertial N), d_tau (3, body N m)]
 
@@ -83,9 +86,10 @@ C_TAU_G = 42         # tau_gamma (3)
 C_S = 45             # sliding variables: outer (3), inner (3)
 C_D_HAT_F = 51       # translational disturbance estimate (3): d_hat_1 or [0, 0, d_hat_3]
 C_D_HAT_T = 54       # rotational disturbance estimate (3): d_hat_2 or d_hat_4
-C_USER = 57          # free space for user controllers
+C_DIAG_END = 57      # end of the logged diagnostic slots
+C_X2_DOT = 57        # command-filter derivative hat(eta_ddot_1d) (3), scratch
+C_USER = 60          # free space for user controllers
 N_C = 96
-DIAG_SLICE = slice(C_ETA_D, C_USER)
 DIAG_NAMES = (["eta_1d_phi", "eta_1d_theta", "eta_1d_psi", "Pi_x", "Pi_y", "Pi_z",
                "tau_gamma_x", "tau_gamma_y", "tau_gamma_z"]
               + [f"s_{i}" for i in range(6)]
@@ -120,4 +124,4 @@ L_U = L_REL + 12
 L_W = L_U + N_U
 L_TRUE_D = L_W + N_W
 L_DIAG = L_TRUE_D + 6
-assert L_DIAG + len(DIAG_NAMES) == N_LOG
+assert L_DIAG + len(DIAG_NAMES) == N_LOG and C_DIAG_END - C_ETA_D == len(DIAG_NAMES)

@@ -1,0 +1,102 @@
+"""Speed figures of the compiled engine, printed as one JSON object.
+
+    python benchmarks/run.py [--runs 200] [--quick]
+
+Keys:
+* ``single_run_s``: median wall time of one compiled 20 s simulation (1 kHz RK4, truth
+  plant, sea state 2, turbulence, fixed-time controller at 1 kHz), compile excluded;
+* ``realtime_factor``: simulated seconds per wall second of one run;
+* ``mc_runs_per_s``: Monte-Carlo throughput of 20 s runs on all cores (no time-series log);
+* ``numpy_reference_s_per_sim_s``: the *same* code run as plain Python/numpy
+  (``NUMBA_DISABLE_JIT=1``, in a child process because numba's switch is process-wide),
+  in wall seconds per simulated second; ``speedup_vs_numpy`` is the ratio;
+* ``compile_s``: time to compile every kernel from an empty cache (child process);
+* ``cached_start_s``: time for a fresh process to import and run a 0.01 s simulation
+  with a warm cache.
+Speed is never asserted in the test suite; docs/performance.md records these figures.
+"""
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+SCENARIO = "rpc"
+SETS = ["sim.duration=20"]
+
+CHILD = """
+import time, sys
+t0 = time.perf_counter()
+from shipland.experiments.scenario import load_scenario
+from shipland.sim.simulate import simulate
+sc = load_scenario({name!r}, {sets!r})
+t1 = time.perf_counter()
+simulate(sc, log=False, threads=1)
+t2 = time.perf_counter()
+print(t1 - t0, t2 - t1)
+"""
+
+
+def child(code, env_extra):
+    env = dict(os.environ, **env_extra)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True)
+    return [float(v) for v in out.stdout.split()]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--runs", type=int, default=200, help="Monte-Carlo runs for mc_runs_per_s")
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke test)")
+    args = ap.parse_args()
+
+    from shipland.experiments.scenario import load_scenario
+    from shipland.sim.simulate import default_threads, simulate
+
+    sc = load_scenario(SCENARIO, SETS)
+    simulate(sc, log=False, threads=1)  # compile / load the cache
+    reps = 3 if args.quick else 7
+    times = []
+    for _ in range(reps):
+        t = time.perf_counter()
+        simulate(sc, log=False, threads=1)
+        times.append(time.perf_counter() - t)
+    single = statistics.median(times)
+
+    n = 20 if args.quick else args.runs
+    t = time.perf_counter()
+    simulate(sc, n_runs=n, log=False)
+    mc = n / (time.perf_counter() - t)
+
+    ref_duration = 0.05 if args.quick else 0.2
+    _, ref = child(CHILD.format(name=SCENARIO, sets=[f"sim.duration={ref_duration}"]),
+                   {"NUMBA_DISABLE_JIT": "1"})
+    with tempfile.TemporaryDirectory() as d:
+        load_c, run_c = child(CHILD.format(name=SCENARIO, sets=["sim.duration=0.01"]),
+                              {"NUMBA_CACHE_DIR": d})
+        load_w, run_w = child(CHILD.format(name=SCENARIO, sets=["sim.duration=0.01"]),
+                              {"NUMBA_CACHE_DIR": d})
+    numpy_per_sim_s = ref / ref_duration
+    out = {
+        "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
+        "cores": default_threads(),
+        "python": platform.python_version(),
+        "single_run_s": single,
+        "realtime_factor": sc.sim.duration / single,
+        "mc_runs_per_s": mc,
+        "mc_runs": n,
+        "numpy_reference_s_per_sim_s": numpy_per_sim_s,
+        "speedup_vs_numpy": numpy_per_sim_s * sc.sim.duration / single,
+        "compile_s": run_c - run_w,
+        "cached_start_s": load_w + run_w,
+    }
+    print(json.dumps(out, indent=2))
+
+
+if __name__ == "__main__":
+    main()

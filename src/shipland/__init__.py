@@ -1,0 +1,54 @@
+"""shipland: fixed-time autonomous shipboard landing of a helicopter (simulation and control).
+
+Public API::
+
+    from shipland import load_scenario, simulate, run_summary
+    result = simulate(load_scenario("landing"))
+    run_summary(result)["touchdown"]
+"""
+
+import hashlib
+import os
+from pathlib import Path
+
+__version__ = "0.1.0"
+
+
+def _configure_numba_cache():
+    """Point numba's on-disk cache at a folder keyed by a hash of this package's source.
+
+    Numba invalidates a cached kernel only when *its own* file changes, not when a
+    function it calls (in another file) changes; keying the folder by the whole
+    package makes a stale kernel impossible. ``NUMBA_CACHE_DIR`` overrides this.
+    """
+    import numba
+
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    h = hashlib.sha1()
+    root = Path(__file__).parent
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    numba.config.CACHE_DIR = str(base / "shipland" / "numba" / h.hexdigest()[:16])
+
+
+_configure_numba_cache()
+
+
+def __getattr__(name):
+    # lazy public API (keeps `import shipland` light)
+    if name in ("load_scenario", "list_scenarios"):
+        from shipland.experiments import scenario
+        return getattr(scenario, name)
+    if name == "simulate":
+        from shipland.sim.simulate import simulate
+        return simulate
+    if name == "run_summary":
+        from shipland.experiments.metrics import run_summary
+        return run_summary
+    raise AttributeError(name)
+
+
+__all__ = ["load_scenario", "list_scenarios", "simulate", "run_summary", "__version__"]
