@@ -112,7 +112,7 @@ def test_validate_reports_all_errors(capsys, tmp_path):
     code, out, err = cli(capsys, "validate", "rpc")
     assert code == 0 and out.strip() == "ok: rpc"
     path = tmp_path / "mine.toml"
-    path.write_text('base = "rpc"\n[sim]\nduration = 2.0\n')
+    path.write_text('[sim]\nduration = 2.0\n')
     code, out, err = cli(capsys, "validate", str(path))
     assert code == 0 and out.strip() == "ok: mine"
 
@@ -140,7 +140,9 @@ def test_internal_error_exit_1(capsys, monkeypatch, tmp_path):
     monkeypatch.delenv("SHIPLAND_DEBUG", raising=False)
     code, out, err = cli(capsys, "run", "hover-open-loop", "--out", str(tmp_path / "o"))
     assert code == 1
-    assert len(err.strip().splitlines()) == 1 and "kaboom" in err and "Traceback" not in err
+    errors = [ln for ln in err.splitlines() if ln.startswith("error: ")]
+    assert len(errors) == 1 and "kaboom" in errors[0] and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
     monkeypatch.setenv("SHIPLAND_DEBUG", "1")
     code, out, err = cli(capsys, "run", "hover-open-loop", "--out", str(tmp_path / "o"))
     assert code == 1 and "Traceback" in err

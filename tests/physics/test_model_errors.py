@@ -120,3 +120,32 @@ def test_allocation_hover_structure(p):
     allocate(T_m, tau_g, p, u)
     tau_m = p.C_m * T_m ** 1.5 + p.D_m
     assert u[1] == pytest.approx(-(tau_g[2] - tau_m + T_m * p.l_m * u[3]) / p.l_t, rel=1e-12)
+
+
+def test_lumped_disturbances_are_truth_minus_control_model(p):
+    """d_1 = (R_t1 f_Delta + d_f)/m and d_2 = R_r1 I^-1 (tau_Delta + d_tau) (Eqs. 4, 8, 9)
+    are exactly the truth-plant (Eq. 3) accelerations minus the control-model (Eq. 4) ones.
+    The printed Delta f = R_t1 f_Delta + d_f (no 1/m, REVIEW 2.3) is m times too large."""
+    from shipland.models.helicopter import helicopter_rhs
+    from shipland.models.rotations import R_r, R_t, as_array
+    from shipland.sim.engine import true_lumped_disturbances
+
+    rng = np.random.default_rng(6)
+    I = np.array([p.I_x, p.I_y, p.I_z])
+    out, d = np.empty(12), np.empty(6)
+    for u4 in random_inputs(rng, 50):
+        x = rng.uniform(-1.0, 1.0, 12)
+        x[6:9] = rng.uniform(-1.0, 1.0, 3)
+        w = rng.uniform(-2.0, 2.0, 6)
+        u = np.concatenate([u4, np.zeros(3)])
+        helicopter_rhs(0.0, x, u, w, p, out)
+        true_lumped_disturbances(x, u, w, p, d)
+        R = as_array(R_t(x[6:9]))
+        V_dot_model = -p.g * np.array([0, 0, 1.0]) + u4[0] / p.m * R[:, 2]
+        np.testing.assert_allclose(d[:3], out[3:6] - V_dot_model, rtol=1e-10, atol=1e-11)
+        Om = x[9:12]
+        Om_dot_model = (-np.cross(Om, I * Om) + np.array(tau_gamma_of(u4, p))) / I
+        np.testing.assert_allclose(d[3:], as_array(R_r(x[6:9])) @ (out[9:12] - Om_dot_model),
+                                   rtol=1e-10, atol=1e-10)
+        printed = R @ np.array(f_Delta(u4)) + w[:3]
+        assert np.max(np.abs(printed - d[:3])) > 1.0

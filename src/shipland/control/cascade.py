@@ -191,7 +191,7 @@ def rpc_step(t, c, y, p, u, h):
     z3, z4 = c[C_Z3:C_Z3 + 3], c[C_Z4:C_Z4 + 3]
     ftdo_vector_step(z3, z4, meas2, known2, p.lambda_4, p.lambda_5, p.lambda_6, p.p_d, h, z3, z4)  # Eq. (12)
     for i in range(3):
-        c[C_ETA_D + i] = eta_d[i]
+        c[C_ETA_D + i] = ref[i]  # FIX: log the reference tracked (X1 if "filtered"), not eta_d
         c[C_PI + i] = Pi1[i]
         c[C_TAU_G + i] = tau_real[i]
         c[C_D_HAT_F + i] = c[C_Z2 + i]

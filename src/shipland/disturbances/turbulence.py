@@ -90,8 +90,6 @@ import functools
 import math
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 
 __all__ = [
     "CHANNELS",
@@ -201,6 +199,8 @@ def discretize(
     ``x_{k+1} = A x_k + B u_k``, ``y_k = C x_k + D u_k`` for an input held constant on
     each interval.
     """
+    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
+    import scipy.signal
     if not h > 0.0:
         raise ValueError("h must be positive")
     a, b, c, d = scipy.signal.tf2ss(np.atleast_1d(num), np.atleast_1d(den))
@@ -214,6 +214,8 @@ def std_ratio(form: str, normalization: str = "std") -> float:
     Computed from the H2 norm (continuous Lyapunov equation) of the unit-sigma filter with
     q = 1, scaled by the noise PSD; see the module docstring for the closed forms.
     """
+    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
+    import scipy.signal
     num, den = shaping_filter(form, 1.0, 1.0, 1.0, normalization)
     a, b, c, _ = scipy.signal.tf2ss(num, den)
     p = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
@@ -239,6 +241,8 @@ def _channel_design(
     S a square root of the stationary covariance of lfilter's state (transposed direct
     form II, i.e. observer canonical form), and noise_std = sqrt(S_w * rate_hz).
     """
+    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
+    import scipy.signal
     num, den = shaping_filter(form, 1.0, L, V_wind, normalization)
     ad, bd, cd, dd = discretize(num, den, 1.0 / rate_hz)
     b, a = scipy.signal.ss2tf(ad, bd, cd, dd)
@@ -285,6 +289,8 @@ def turbulence_realization(
     initial filter states, then the ``(n_samples, 6)`` noise array in time-major order,
     so the same rng state and rate give the same leading samples for any duration.
     """
+    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
+    import scipy.signal
     if not duration >= 0.0:
         raise ValueError("duration must be non-negative")
     if not rate_hz > 0.0:

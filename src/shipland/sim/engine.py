@@ -59,14 +59,13 @@ def specialise(pyfunc, **bind):
     return types.FunctionType(pyfunc.__code__, g, pyfunc.__name__, pyfunc.__defaults__)
 
 
-def _rk4_step(t, x, u, w, p, h, out):
-    """Classical RK4 step of x_dot = f(t, x, u, w, p) with u and w held (ZOH)."""
+def _rk4_step(t, x, u, w, p, h, out, work):
+    """Classical RK4 step of x_dot = f(t, x, u, w, p) with u and w held (ZOH).
+
+    ``work`` is a (5, n) scratch array (stage derivatives and the stage state).
+    """
     n = x.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    xs = np.empty(n)
+    k1, k2, k3, k4, xs = work[0], work[1], work[2], work[3], work[4]
     f(t, x, u, w, p, k1)
     for i in range(n):
         xs[i] = x[i] + 0.5 * h * k1[i]
@@ -163,6 +162,8 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
     ybuf = np.empty((delay + 1, N_Y))
     rel = np.empty(12)
     dtrue = np.empty(6)
+    ua = np.empty(7)
+    work = np.empty((5, N_X))
     summary[:] = np.nan
     summary[S_STATUS] = STATUS_RUNNING
     summary[S_PEAK_TM] = 0.0
@@ -189,11 +190,14 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
             for j in range(3):
                 summary[S_PEAK_TAU_X + j] = max(summary[S_PEAK_TAU_X + j], abs(c[C_TAU_G + j]))
         disturbance(t, p, turb, w)
-        ua = u.copy()
+        ua[:] = u
         apply_faults(t, ua, w, p)
         # -- logging -------------------------------------------------------------
-        relative_state(x, rel)
-        if log_every > 0 and k % log_every == 0 and n_log < log.shape[0]:
+        logging = log_every > 0 and k % log_every == 0 and n_log < log.shape[0]
+        descent_phase = c[C_PHASE] >= 1.0
+        if logging or descent_phase:
+            relative_state(x, rel)
+        if logging:
             row = log[n_log]
             row[L_T] = t
             row[L_PHASE] = c[C_PHASE]
@@ -213,7 +217,6 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
                 row[L_DIAG + i] = d[i]
             n_log += 1
         # -- events ----------------------------------------------------------------
-        descent_phase = c[C_PHASE] >= 1.0
         if descent_phase and rel[2] <= p.z_td:
             status = STATUS_TOUCHDOWN
             summary[S_TD_T] = t
@@ -226,7 +229,7 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
         if k == n_steps:
             break
         # -- plant -----------------------------------------------------------------
-        rk4_plant(t, x, ua, w, p, h, xn)
+        rk4_plant(t, x, ua, w, p, h, xn, work)
         bad = -1
         for i in range(N_X):
             if not np.isfinite(xn[i]):
@@ -269,7 +272,13 @@ def _run_batch(t0, X0, C, P, turb, noise, n_steps, h, ctrl_every, log_every,
 
 def make_rk4(f):
     """Compiled RK4 step ``step(t, x, u, w, p, h, out)`` for the right-hand side ``f``."""
-    return numba.njit(nogil=True)(specialise(_rk4_step, f=f))
+    core = numba.njit(nogil=True)(specialise(_rk4_step, f=f))
+
+    @numba.njit(nogil=True)
+    def step(t, x, u, w, p, h, out):
+        core(t, x, u, w, p, h, out, np.empty((5, x.shape[0])))
+
+    return step
 
 
 rk4_plant = numba.njit(cache=True, nogil=True)(specialise(_rk4_step, f=plant_rhs))
