@@ -121,3 +121,20 @@ def test_R_r_used_for_both_bodies(run):
     fd = (x[2:, 15:18] - x[:-2, 15:18]) / (2 * DT)
     pred = np.array([np.array(R_r(x[k, 15:18])) @ x[k, 21:24] for k in range(1, len(t) - 1)])
     np.testing.assert_allclose(pred, fd, atol=2e-6)
+
+
+def test_paper_rac_initial_condition_reading():
+    """Sec. 5.2 initial state (scenario paper-rac): angles listed as [psi, theta, phi], ship
+    attitude in degrees (REVIEW 7, docs/frames.md); relative state = 0.5 m above the deck."""
+    from shipland.experiments.scenario import to_state
+
+    sc = load_scenario("paper-rac", ["ship.initial_rates=\"zero\""])
+    x0 = to_state(sc, np.zeros(3))[0]
+    np.testing.assert_allclose(x0[6:9], [0.02, 0.05, 0.39], atol=1e-15)          # phi, theta, psi
+    np.testing.assert_allclose(x0[15:18], np.radians([0.13, 0.67, 0.42]), atol=1e-15)
+    np.testing.assert_allclose(x0[18:21], [0.46, -0.58, -0.3])                    # body-frame V_2
+    rel = np.empty(12)
+    relative_state(x0, rel)
+    np.testing.assert_allclose(rel[0:3], [0.0, 0.0, 0.5], atol=1e-12)
+    # the listed V_2 = V_1 is body-frame: relative velocity is small but not zero
+    assert 0.0 < np.max(np.abs(rel[3:6])) < 0.01

@@ -111,7 +111,7 @@ def tau_Delta(u, p):
 
 @numba.njit(cache=True, nogil=True)
 def helicopter_rhs(t, x, u, w, p, out):
-    """Truth-plant derivative of the helicopter state [Eq. 3], written into ``out`` (12).
+    """Truth-plant derivative of the helicopter state [Eq. 3], written into ``out[0:12]``.
 
     x = [xi_1 (3, inertial, m), V_1 (3, inertial, m/s), eta_1 (3, rad), Omega_1 (3, body, rad/s)]
     u = [T_m, T_t, a_s, b_s, Pi_1 (3)]; w = [d_f (3, inertial, N), d_tau (3, body, N m)].

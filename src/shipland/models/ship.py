@@ -62,12 +62,13 @@ def consistent_rates(zeta, vartheta, varrho):
 
 
 @numba.njit(cache=True, nogil=True)
-def ship_accelerations(t, x2, p):
+def ship_accelerations(t, x2, p, i0=0):
     """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
 
-    x2 = [xi_2, eta_2, V_2, Omega_2] (12).
+    x2 = [xi_2, eta_2, V_2, Omega_2] (12), starting at index ``i0`` of ``x2`` (the plant
+    passes its 24-state with i0 = 12, avoiding a slice in the hot loop).
     """
-    u2, v2, r2 = x2[6], x2[7], x2[11]
+    u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
     d = ship_disturbance(t, p)
     return (
         (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
@@ -93,14 +94,15 @@ def ship_disturbance(t, p):
 
 
 @numba.njit(cache=True, nogil=True)
-def ship_rhs(t, x2, p, out):
-    """Derivative of the 12-element ship state [Eqs. 5, 6], written into ``out``."""
-    eta2 = (x2[3], x2[4], x2[5])
-    v = matvec(R_t(eta2), (x2[6], x2[7], x2[8]))  # Eq. (5): xi_2_dot = R_t2 V_2
-    e = matvec(R_r(eta2), (x2[9], x2[10], x2[11]))  # Eq. (5): eta_2_dot = R_r2 Omega_2
-    acc = ship_accelerations(t, x2, p)
+def ship_rhs(t, x2, p, out, i0=0):
+    """Derivative of the 12-element ship state [Eqs. 5, 6] held at x2[i0:i0 + 12],
+    written into out[i0:i0 + 12]."""
+    eta2 = (x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])
+    v = matvec(R_t(eta2), (x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]))  # Eq. (5): xi_2_dot = R_t2 V_2
+    e = matvec(R_r(eta2), (x2[i0 + 9], x2[i0 + 10], x2[i0 + 11]))  # Eq. (5): eta_2_dot = R_r2 Omega_2
+    acc = ship_accelerations(t, x2, p, i0)
     for i in range(3):
-        out[i] = v[i]
-        out[3 + i] = e[i]
+        out[i0 + i] = v[i]
+        out[i0 + 3 + i] = e[i]
     for i in range(6):
-        out[6 + i] = acc[i]
+        out[i0 + 6 + i] = acc[i]

@@ -43,8 +43,8 @@ def plant_rhs(t, x, u, w, p, out):
     u = [T_m, T_t, a_s, b_s, Pi_1 (3)]: the last three are the designed translational
     acceleration, used only in the ideal-outer-loop mode.
     """
-    helicopter_rhs(t, x[:12], u, w, p, out[:12])
-    ship_rhs(t, x[12:24], p, out[12:24])
+    helicopter_rhs(t, x, u, w, p, out)  # reads x[0:12], writes out[0:12]
+    ship_rhs(t, x, p, out, 12)
 
 
 def specialise(pyfunc, **bind):
@@ -144,7 +144,7 @@ def measure(t, x, p, noise, k_ctrl, y):
         k = min(k_ctrl, noise.shape[0] - 1)
         for i in range(9):
             y[i] += noise[k, i]
-    acc = ship_accelerations(t, x[12:24], p)
+    acc = ship_accelerations(t, x, p, 12)
     for i in range(6):
         y[Y_ACC + i] = acc[i]
     relative_state(y[:N_X], y[Y_REL:Y_REL + 12])

@@ -1,0 +1,492 @@
+"""Monte-Carlo landing studies: many runs of one scenario, chunked, resumable, reproducible.
+
+``run_montecarlo(sc, n_runs, root_seed, out_dir)`` simulates runs ``0 .. n_runs-1`` in
+chunks of consecutive run indices and writes into ``out_dir``::
+
+    manifest.json          what the directory holds: scenario hash, n_runs, seed (written first)
+    scenario.toml          the fully resolved scenario (sim.seed = the root seed)
+    chunks/chunk-LO-HI.csv per-run rows of runs LO .. HI-1 (one file per finished chunk)
+    landings.csv           one row per run, sorted by run
+    landing_points.png     touchdown points xi_1 - xi_2 in the x-y plane (Fig. 14 style)
+    summary.json           success rate (Wilson 95 % interval), radius statistics,
+                           counts per status, runs_per_s (written last: marks completion)
+
+Reproducibility. Run i's randomness depends only on (root seed, i) (``run_seed``), and
+floats are written with ``repr`` (shortest exact round trip), so ``landings.csv``,
+``landing_points.png`` and every key of ``summary.json`` except the timing ones
+(``runs_per_s``, ``timing``) are byte-identical whatever the chunk size, thread count,
+scheduler or number of interruptions. The final files are always assembled from the
+chunk files on disk.
+
+Resume. Every file is written atomically (temporary file + rename, ``shipland.sim.io``),
+so a kill at any moment leaves only complete files (and perhaps a stale ``.*.tmp``,
+removed on the next start). Rerunning with the same scenario, ``n_runs`` and seed
+continues: finished chunk files are read, never recomputed. The chunk size is *not*
+part of the identity of a study: resuming with another ``chunk`` reuses every finished
+run and splits only the missing runs into chunks of the new size. Rerunning with another
+scenario content, ``n_runs`` or seed into the same directory is refused
+(:class:`ManifestMismatchError`, a ``ValueError``; exit code 2 on the command line),
+before anything is touched. One process at a time may work in a directory (a lock file).
+
+Schedulers. ``None``: this process, threads over runs (``simulate``'s thread pool);
+``"local:K"``: a ``dask.distributed.LocalCluster`` of K worker processes (one thread
+each), one task per chunk; ``"tcp://HOST:PORT"``: an existing dask scheduler. Workers
+get the scenario as TOML text and rebuild it (no pickled dataclasses); the rows come
+back to this process, which alone writes files (workers need no shared disk).
+"""
+
+import csv
+import hashlib
+import io
+import math
+import os
+import re
+import sys
+import time
+import tomllib
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from shipland.experiments.schema import ScenarioError
+
+FORMAT = "shipland-montecarlo/1"
+FIELDS = ("run", "seed", "status", "success", "touchdown_time_s", "x", "y", "radius", "vz",
+          "phi", "theta", "psi", "t_end_s", "reason")
+FLOAT_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi", "t_end_s")
+FINAL_STATUSES = ("touchdown", "completed", "timeout", "diverged", "left_envelope")
+TIMING_KEYS = ("runs_per_s", "timing")  # the only non-reproducible keys of summary.json
+RADII = (0.4, 0.45)  # m, Fig. 14: "available" radius (D1) and the landing requirement R
+Z95 = 1.959963984540054
+CHUNK_RE = re.compile(r"^chunk-(\d+)-(\d+)\.csv$")
+
+
+class MonteCarloError(ScenarioError):
+    """Bad Monte-Carlo input (a ``ValueError``; exit code 2); ``errors``: one line per problem."""
+
+
+class ManifestMismatchError(MonteCarloError):
+    """``out_dir`` already holds a study with other arguments; nothing was changed."""
+
+
+# --------------------------------------------------------------------------------------
+# statistics
+# --------------------------------------------------------------------------------------
+
+def wilson_interval(k, n, z=Z95):
+    """Wilson score interval of a binomial proportion k/n: (low, high); (0, 1) if n = 0."""
+    if n <= 0:
+        return 0.0, 1.0
+    p = k / n
+    z2n = z * z / n
+    denom = 1.0 + z2n
+    center = (p + z2n / 2.0) / denom
+    half = z / denom * math.sqrt(p * (1.0 - p) / n + z2n / (4.0 * n))
+    return max(0.0, center - half), min(1.0, center + half)
+
+
+def summarize(rows, scenario_name="", seed=None, success_criterion=None):
+    """Summary statistics of per-run rows (the reproducible part of summary.json)."""
+    n = len(rows)
+    counts = {s: 0 for s in FINAL_STATUSES}
+    for r in rows:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+    k = sum(1 for r in rows if r["success"])
+    radii = np.array([r["radius"] for r in rows
+                      if r["status"] == "touchdown" and r["radius"] is not None
+                      and math.isfinite(r["radius"])], dtype=float)
+    lo, hi = wilson_interval(k, n)
+    out = {"scenario": scenario_name, "seed": seed, "n_runs": n, "counts": counts,
+           "successes": k, "success_rate": k / n if n else None, "success_ci95": [lo, hi],
+           "touchdowns": int(radii.size),
+           "radius_mean": float(radii.mean()) if radii.size else None,
+           "radius_p95": float(np.percentile(radii, 95)) if radii.size else None,
+           "radius_max": float(radii.max()) if radii.size else None,
+           "touchdowns_within_m": {f"{R:g}": int(np.sum(radii <= R)) for R in RADII}}
+    if success_criterion is not None:
+        out["success_criterion"] = success_criterion
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# per-run rows and their CSV form
+# --------------------------------------------------------------------------------------
+
+def result_rows(result, root_seed):
+    """Per-run rows (dicts with ``FIELDS``) of a ``SimResult``."""
+    from shipland.sim import layout as L
+
+    rows = []
+    for i in range(result.n_runs):
+        td = result.touchdown(i)
+        row = {"run": int(result.runs[i]), "seed": int(root_seed), "status": result.status(i),
+               "success": bool(result.success(i)),
+               "t_end_s": float(result.summaries[i, L.S_T_END]), "reason": result.reason(i)}
+        if td is None:
+            row.update({f: None for f in FLOAT_FIELDS if f != "t_end_s"})
+        else:
+            row.update(touchdown_time_s=td["time_s"], x=td["x"], y=td["y"], radius=td["radius"],
+                       vz=td["vz"], phi=td["phi"], theta=td["theta"], psi=td["psi"])
+        rows.append(row)
+    return rows
+
+
+def _cell(field, v):
+    if v is None:
+        return ""
+    if field == "success":
+        return "1" if v else "0"
+    if field in FLOAT_FIELDS:
+        return repr(float(v))  # shortest string that round-trips exactly
+    return str(v)
+
+
+def rows_csv(rows):
+    """CSV text (header + one line per row, in the given order); floats as ``repr``."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(FIELDS)
+    for r in rows:
+        w.writerow([_cell(f, r[f]) for f in FIELDS])
+    return buf.getvalue()
+
+
+def parse_rows(text):
+    """Rows back from :func:`rows_csv` text (exact floats)."""
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader, None)
+    if header is None or tuple(header) != FIELDS:
+        raise ValueError(f"unexpected header {header!r}")
+    rows = []
+    for cells in reader:
+        if len(cells) != len(FIELDS):
+            raise ValueError(f"row with {len(cells)} cells")
+        r = dict(zip(FIELDS, cells))
+        row = {"run": int(r["run"]), "seed": int(r["seed"]), "status": r["status"],
+               "success": r["success"] == "1", "reason": r["reason"]}
+        for f in FLOAT_FIELDS:
+            row[f] = float(r[f]) if r[f] != "" else None
+        rows.append(row)
+    return rows
+
+
+def read_landings(path):
+    """Per-run rows of a finished study: a ``landings.csv`` file or a result directory."""
+    p = Path(path)
+    if p.is_dir():
+        p = p / "landings.csv"
+    return parse_rows(p.read_text())
+
+
+# --------------------------------------------------------------------------------------
+# one chunk (also the dask task)
+# --------------------------------------------------------------------------------------
+
+def run_chunk(toml_text, lo, hi, root_seed, threads=None):
+    """Simulate runs lo .. hi-1 of the scenario given as TOML text; returns their rows."""
+    from shipland.experiments.scenario import from_dict
+    from shipland.sim.simulate import simulate
+
+    sc = from_dict(tomllib.loads(toml_text))
+    res = simulate(sc, runs=range(lo, hi), root_seed=root_seed, log=False, threads=threads)
+    return result_rows(res, root_seed)
+
+
+def _split(missing, chunk):
+    """Consecutive missing run indices -> [lo, hi) chunks of at most ``chunk`` runs."""
+    out, i, n = [], 0, len(missing)
+    while i < n:
+        lo = missing[i]
+        j = i
+        while j + 1 < n and missing[j + 1] == missing[j] + 1 and j + 1 - i < chunk:
+            j += 1
+        out.append((lo, missing[j] + 1))
+        i = j + 1
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# the output directory: manifest, lock, chunks
+# --------------------------------------------------------------------------------------
+
+def _flatten(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}.{k}" if prefix else k
+        if isinstance(v, dict):
+            out.update(_flatten(v, key))
+        else:
+            out[key] = v
+    return out
+
+
+def _scenario_diff(old_text, new_text, limit=6):
+    try:
+        a, b = _flatten(tomllib.loads(old_text)), _flatten(tomllib.loads(new_text))
+    except tomllib.TOMLDecodeError:
+        return []
+    keys = [k for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k) and k != "sim.seed"]
+    lines = [f"{k}: existing {a.get(k)!r}, requested {b.get(k)!r}" for k in keys[:limit]]
+    if len(keys) > limit:
+        lines.append(f"... and {len(keys) - limit} more scenario fields")
+    return lines
+
+
+def _check_manifest(out_dir, manifest, toml_text):
+    path = out_dir / "manifest.json"
+    import json
+
+    try:
+        old = json.loads(path.read_text())
+    except (OSError, ValueError) as e:
+        raise ManifestMismatchError([f"{path}: unreadable manifest ({e}); use another --out"]) from None
+    diffs = []
+    if old.get("format") != FORMAT:
+        diffs.append(f"format: existing {old.get('format')!r}, expected {FORMAT!r}")
+    for key in ("n_runs", "seed"):
+        if old.get(key) != manifest[key]:
+            diffs.append(f"{key}: existing {old.get(key)!r}, requested {manifest[key]!r}")
+    if old.get("scenario_sha256") != manifest["scenario_sha256"]:
+        old_toml = out_dir / "scenario.toml"
+        detail = _scenario_diff(old_toml.read_text(), toml_text) if old_toml.is_file() else []
+        diffs.append(f"scenario content differs (existing {old.get('scenario')!r} sha256 "
+                     f"{str(old.get('scenario_sha256'))[:12]}, requested {manifest['scenario']!r} "
+                     f"sha256 {manifest['scenario_sha256'][:12]})")
+        diffs += ["  " + d for d in detail]
+    if diffs:
+        raise ManifestMismatchError(
+            [f"{out_dir} holds a Monte-Carlo study with other arguments; refusing to mix them "
+             f"(nothing was changed; choose another --out or the same arguments):"] + diffs)
+
+
+class _Lock:
+    """An exclusive lock on ``out_dir/.lock`` (released by the OS if the process dies)."""
+
+    def __init__(self, out_dir):
+        self.path = out_dir / ".lock"
+        self.fd = None
+
+    def __enter__(self):
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - not POSIX
+            return self
+        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(self.fd)
+            self.fd = None
+            raise MonteCarloError([f"{self.path.parent}: another shipland montecarlo is working "
+                                   f"in this directory"]) from None
+        return self
+
+    def __exit__(self, *exc):
+        if self.fd is not None:
+            os.close(self.fd)  # closing releases the flock
+
+
+def _done_chunks(chunk_dir, n_runs, note):
+    """Finished chunk files -> {run: row}; stale temporary files are removed."""
+    done = {}
+    if not chunk_dir.is_dir():
+        return done
+    for p in sorted(chunk_dir.iterdir()):
+        if p.name.startswith(".") and p.name.endswith(".tmp"):
+            p.unlink(missing_ok=True)  # left by a kill between write and rename
+            continue
+        m = CHUNK_RE.match(p.name)
+        if not m:
+            continue
+        lo, hi = int(m.group(1)), int(m.group(2))
+        try:
+            rows = parse_rows(p.read_text())
+            if not (0 <= lo < hi <= n_runs) or [r["run"] for r in rows] != list(range(lo, hi)):
+                raise ValueError("runs do not match the file name")
+        except (OSError, ValueError) as e:
+            note(f"ignoring unusable chunk file {p.name} ({e}); its runs are recomputed")
+            continue
+        for r in rows:
+            done[r["run"]] = r
+    return done
+
+
+# --------------------------------------------------------------------------------------
+# schedulers
+# --------------------------------------------------------------------------------------
+
+def parse_scheduler(spec):
+    """None | 'local:K' | 'tcp://HOST:PORT' (also tls://, ws://...) -> (kind, value)."""
+    if spec is None or spec == "" or spec == "threads":
+        return "threads", None
+    s = str(spec)
+    m = re.fullmatch(r"local:(\d+)", s)
+    if m and int(m.group(1)) >= 1:
+        return "local", int(m.group(1))
+    if re.fullmatch(r"(tcp|tls|ws|wss|inproc|ucx)://\S+", s):
+        return "address", s
+    raise MonteCarloError([f"scheduler: {s!r} is not allowed: expected 'local:K' (K >= 1 worker "
+                           f"processes) or a dask scheduler address like 'tcp://HOST:PORT'"])
+
+
+def _run_threads(pending, toml_text, root_seed, threads, on_done):
+    for lo, hi in pending:
+        on_done(lo, hi, run_chunk(toml_text, lo, hi, root_seed, threads=threads))
+
+
+def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise MonteCarloError(["scheduler: dask.distributed is not installed "
+                               "(pip install 'shipland[dask]')"]) from None
+    cluster = None
+    if kind == "local":
+        cluster = LocalCluster(n_workers=value, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40)
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(value, timeout=30)
+        except (OSError, TimeoutError) as e:
+            raise MonteCarloError([f"scheduler: cannot connect to {value!r}: {e}"]) from None
+    try:
+        futures = {client.submit(run_chunk, toml_text, lo, hi, root_seed, 1, pure=False,
+                                 key=f"shipland-chunk-{token}-{lo}-{hi}"): (lo, hi)
+                   for lo, hi in pending}
+        for fut in as_completed(futures):
+            lo, hi = futures[fut]
+            on_done(lo, hi, fut.result())
+            fut.release()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+# --------------------------------------------------------------------------------------
+# the study
+# --------------------------------------------------------------------------------------
+
+def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=None, progress=True,
+                   threads=None, plot=True):
+    """Run (or resume) a Monte-Carlo study; returns the summary dict (see the module doc).
+
+    scenario : Scenario; its ``sim.seed`` is replaced by ``root_seed``.
+    n_runs : number of runs (run indices 0 .. n_runs-1); root_seed : root seed (>= 0).
+    chunk : runs per chunk (the unit of resume and of dask tasks); results do not depend on it.
+    scheduler : None (threads in this process), 'local:K' or 'tcp://HOST:PORT' (dask).
+    threads : threads per chunk with scheduler None (default: all cores).
+    progress : tqdm bar (runs, ETA) on stderr.  plot : write landing_points.png.
+    """
+    from shipland.experiments.scenario import from_dict
+    from shipland.sim.io import atomic_write_text, write_json
+
+    errors = []
+    if isinstance(n_runs, bool) or not isinstance(n_runs, (int, np.integer)) or n_runs < 1:
+        errors.append(f"runs: {n_runs!r} is not allowed: expected a whole number >= 1")
+    if isinstance(root_seed, bool) or not isinstance(root_seed, (int, np.integer)) or root_seed < 0:
+        errors.append(f"seed: {root_seed!r} is not allowed: expected a whole number >= 0")
+    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
+        errors.append(f"chunk: {chunk!r} is not allowed: expected a whole number >= 1 (runs per chunk)")
+    if threads is not None and (not isinstance(threads, (int, np.integer)) or threads < 1):
+        errors.append(f"threads: {threads!r} is not allowed: expected a whole number >= 1")
+    try:
+        kind, value = parse_scheduler(scheduler)
+    except MonteCarloError as e:
+        errors += e.errors
+    if errors:
+        raise MonteCarloError(errors)
+    n_runs, root_seed, chunk = int(n_runs), int(root_seed), int(chunk)
+
+    sc = replace(scenario, sim=replace(scenario.sim, seed=root_seed))
+    toml_text = sc.to_toml()
+    sc = from_dict(tomllib.loads(toml_text))  # exactly what every worker rebuilds
+    digest = hashlib.sha256(toml_text.encode()).hexdigest()
+    manifest = {"format": FORMAT, "scenario": sc.name, "scenario_sha256": digest,
+                "n_runs": n_runs, "seed": root_seed,
+                "note": "chunk files chunks/chunk-LO-HI.csv hold runs LO..HI-1; the chunk size "
+                        "is not part of the study (results do not depend on it)"}
+
+    def note(text):
+        if progress:
+            print(f"montecarlo: {text}", file=sys.stderr, flush=True)
+
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise MonteCarloError([f"out: {str(out_dir)!r} exists and is not a directory"])
+    mpath = out_dir / "manifest.json"
+    if out_dir.is_dir() and not mpath.exists():
+        foreign = [p.name for p in out_dir.iterdir()
+                   if p.name != ".lock" and not (p.name.startswith(".") and p.name.endswith(".tmp"))]
+        if foreign:
+            raise ManifestMismatchError([f"{out_dir} is not empty and holds no Monte-Carlo "
+                                         f"manifest.json ({', '.join(sorted(foreign)[:5])}); "
+                                         f"refusing to write into it; choose another --out"])
+    if mpath.exists():
+        _check_manifest(out_dir, manifest, toml_text)  # before touching anything
+    chunk_dir = out_dir / "chunks"
+    chunk_dir.mkdir(parents=True, exist_ok=True)
+
+    with _Lock(out_dir):
+        if mpath.exists():
+            _check_manifest(out_dir, manifest, toml_text)  # again, under the lock
+        else:
+            for p in out_dir.iterdir():
+                if p.name.startswith(".") and p.name.endswith(".tmp"):
+                    p.unlink(missing_ok=True)
+            atomic_write_text(out_dir / "scenario.toml", toml_text)
+            write_json(mpath, manifest)
+        done = _done_chunks(chunk_dir, n_runs, note)
+        n_reused = len(done)
+        missing = [i for i in range(n_runs) if i not in done]
+        pending = _split(missing, chunk)
+        if n_reused:
+            note(f"resuming in {out_dir}: {n_reused} of {n_runs} runs already done, "
+                 f"{len(missing)} to go in {len(pending)} chunks")
+
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_runs, initial=n_reused, unit="run", desc=sc.name, file=sys.stderr,
+                   disable=not progress, dynamic_ncols=True, smoothing=0.1)
+
+        def on_done(lo, hi, rows):
+            atomic_write_text(chunk_dir / f"chunk-{lo}-{hi}.csv", rows_csv(rows))
+            for r in rows:
+                done[r["run"]] = r
+            bar.update(hi - lo)
+
+        t0 = time.perf_counter()
+        try:
+            if pending:
+                if kind == "threads":
+                    _run_threads(pending, toml_text, root_seed, threads, on_done)
+                else:
+                    _run_dask(pending, toml_text, root_seed, kind, value, on_done, digest[:12])
+        finally:
+            bar.close()
+        elapsed = time.perf_counter() - t0
+
+        # the final files come from the chunk files on disk, whatever computed them
+        rows = [r for _, r in sorted(_done_chunks(chunk_dir, n_runs, note).items())]
+        if [r["run"] for r in rows] != list(range(n_runs)):
+            raise RuntimeError(f"{chunk_dir}: runs missing after the study")  # pragma: no cover
+        m = sc.mission
+        summary = summarize(rows, sc.name, root_seed, success_criterion={
+            "radius_m": m.success_radius, "max_sink_rate_m_s": m.max_sink_rate,
+            "max_attitude_deg": m.max_attitude_deg})
+        summary["scenario_sha256"] = digest
+        n_new = len(missing)
+        summary["runs_per_s"] = n_new / elapsed if n_new and elapsed > 0 else None
+        summary["timing"] = {"elapsed_s": elapsed, "runs_computed": n_new, "runs_reused": n_reused,
+                             "chunk": chunk, "scheduler": scheduler or "threads",
+                             "threads": threads}
+        atomic_write_text(out_dir / "landings.csv", rows_csv(rows))
+        if plot:
+            from shipland.plotting.montecarlo import plot_landing_points
+
+            plot_landing_points({sc.name: rows}, out_dir / "landing_points.png",
+                                title=f"{sc.name}: {n_runs} runs, seed {root_seed}")
+        write_json(out_dir / "summary.json", summary)  # last: marks a finished study
+    return summary

@@ -1,0 +1,68 @@
+"""Fig. 14 style landing-point plots of Monte-Carlo studies (reads rows only).
+
+Uses matplotlib's object API (``Figure`` + Agg canvas): no pyplot, no global state,
+safe in threads and without a display.
+"""
+
+import math
+from pathlib import Path
+
+MARKERS = ("o", "^", "s", "D", "v", "P", "X", "*")
+COLORS = ("tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:olive", "tab:cyan",
+          "tab:pink", "tab:gray")
+CIRCLES = ((0.45, "red", "requirement R = 0.45 m"), (0.4, "green", "R = 0.4 m"))
+
+
+def _touchdowns(rows):
+    pts = [(r["x"], r["y"]) for r in rows
+           if r.get("status") == "touchdown" and r.get("x") is not None and r.get("y") is not None
+           and math.isfinite(r["x"]) and math.isfinite(r["y"])]
+    return [p[0] for p in pts], [p[1] for p in pts]
+
+
+def plot_landing_points(conditions, path, title=None, circles=CIRCLES):
+    """Touchdown points in the horizontal x-y plane around the deck target.
+
+    One marker style per condition.
+
+    conditions : {label: rows}; rows are dicts with ``status``, ``x``, ``y`` [m] (relative
+        touchdown position xi_1 - xi_2 of Eq. 7, horizontal components), e.g. ``montecarlo.read_landings(dir)``.
+    path : output image (PNG), written atomically.
+    circles : (radius [m], colour, label) circles centred on the deck target.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle
+
+    from shipland.sim.io import atomic_path
+
+    fig = Figure(figsize=(6.0, 6.0))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    extent = max(R for R, _, _ in circles) * 1.25 if circles else 0.5
+    for k, (label, rows) in enumerate(conditions.items()):
+        xs, ys = _touchdowns(rows)
+        n = len(rows)
+        ax.plot(xs, ys, linestyle="none", marker=MARKERS[k % len(MARKERS)], markersize=4,
+                markerfacecolor="none", color=COLORS[k % len(COLORS)],
+                label=f"{label} ({len(xs)}/{n} touchdowns)")
+        for v in xs + ys:
+            extent = max(extent, abs(v) * 1.05)
+    for R, color, label in circles:
+        ax.add_patch(Circle((0.0, 0.0), R, fill=False, edgecolor=color, linewidth=1.5, label=label))
+    ax.plot([0.0], [0.0], marker="+", color="black", markersize=10, linestyle="none",
+            label="deck target")
+    ax.set_xlim(-extent, extent)
+    ax.set_ylim(-extent, extent)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("relative touchdown position x = x_1 - x_2 [m]")
+    ax.set_ylabel("relative touchdown position y = y_1 - y_2 [m]")
+    ax.grid(True, linewidth=0.3)
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    if title:
+        ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110, metadata={"Software": None})
+    return path
