@@ -22,10 +22,12 @@ class ScenarioError(ValueError):
 def spec(default, unit="", doc="", lo=None, hi=None, lo_open=False, hi_open=False,
          choices=None, n=None, integer=False):
     """A validated scenario field. ``n``: length of a list field; ``integer``: whole number."""
-    meta = dict(unit=unit, doc=doc, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
-                choices=choices, n=n, integer=integer)
     if isinstance(default, list):
         default = tuple(default)
+    item = default[0] if isinstance(default, tuple) else default
+    kind = "bool" if isinstance(item, bool) else "text" if isinstance(item, str) else "number"
+    meta = dict(unit=unit, doc=doc, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
+                choices=choices, n=n, integer=integer, kind=kind)
     return field(default=default, metadata=meta)
 
 
@@ -38,6 +40,10 @@ def rule_text(meta):
     """Human-readable allowed range of a field (also used by docs/scenarios.md)."""
     if meta["choices"] is not None:
         return "one of " + ", ".join(repr(c) for c in meta["choices"])
+    if meta.get("kind") == "bool":
+        return "true or false"
+    if meta.get("kind") == "text":
+        return "any text"
     parts = []
     if meta["lo"] is not None:
         parts.append(f"{'>' if meta['lo_open'] else '>='} {meta['lo']:g}")
@@ -57,6 +63,9 @@ def _check_scalar(key, value, default, meta, errors):
             return None
         return value
     if isinstance(default, str):
+        if isinstance(value, int) and not isinstance(value, bool) and meta["choices"] \
+                and str(value) in meta["choices"]:
+            value = str(value)  # e.g. sea_state = 2
         if not isinstance(value, str) or (meta["choices"] and value not in meta["choices"]):
             errors.append(f"{key}: {value!r} is not allowed: expected {rule_text(meta)}")
             return None
