@@ -256,6 +256,54 @@ def bounds(
     typer.echo(json_text(out), nl=False)
 
 
+@app.command()
+def montecarlo(
+    scenario: ScenarioArg,
+    runs: Annotated[int, typer.Option(
+        "--runs", "-n", metavar="N", help="Number of runs (run indices 0 .. N-1).")],
+    seed: Annotated[Optional[int], typer.Option(
+        "--seed", metavar="S",
+        help="Root random seed (non-negative integer); run i uses SeedSequence(S, spawn_key=(i,)). "
+             "Default: the scenario's sim.seed.")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Study directory (manifest.json, chunks/, landings.csv, summary.json, "
+             "landing_points.png). Rerunning into it resumes; other arguments are refused. "
+             "Default: runs/<scenario name>-mc-seed<S>-n<N>.")] = None,
+    scheduler: Annotated[Optional[str], typer.Option(
+        "--scheduler", metavar="SPEC",
+        help="Where runs execute: omitted = threads in this process; 'local:K' = a dask "
+             "LocalCluster of K worker processes; 'tcp://HOST:PORT' = a running dask scheduler.")] = None,
+    chunk: Annotated[int, typer.Option(
+        "--chunk", metavar="M",
+        help="Runs per chunk (unit of resume and of dask tasks); results do not depend on it.")] = 64,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    sets: SetOpt = None,
+):
+    """Monte-Carlo landing study: N runs, resumable, byte-reproducible (docs/montecarlo.md)."""
+    sc = load_cli_scenario(scenario, sets, seed)
+    root_seed = sc.sim.seed
+    out_dir = out if out is not None else Path("runs") / f"{sc.name}-mc-seed{root_seed}-n{runs}"
+    check_out_dir(out_dir)
+
+    from shipland.experiments.montecarlo import run_montecarlo
+
+    s = run_montecarlo(sc, runs, root_seed, out_dir, chunk=chunk, scheduler=scheduler,
+                       progress=not quiet)
+    lo, hi = s["success_ci95"]
+    rows = [("scenario", f"{s['scenario']}  (root seed {s['seed']}, {s['n_runs']} runs)"),
+            ("success", f"{s['successes']}/{s['n_runs']} = {s['success_rate']:.4g} "
+                        f"(Wilson 95 % [{lo:.4g}, {hi:.4g}])"),
+            ("statuses", "  ".join(f"{k} {v}" for k, v in s["counts"].items())),
+            ("radius [m]", f"mean {_fmt(s['radius_mean'])}  p95 {_fmt(s['radius_p95'])}  "
+                           f"max {_fmt(s['radius_max'])}  (over {s['touchdowns']} touchdowns)"),
+            ("within", "  ".join(f"{k} m: {v}" for k, v in s["touchdowns_within_m"].items())),
+            ("runs/s", _fmt(s["runs_per_s"]))]
+    width = max(len(k) for k, _ in rows)
+    echo("\n".join(f"{k:<{width}}  {v}" for k, v in rows))
+    echo(f"wrote {out_dir}/landings.csv, summary.json, landing_points.png")
+
+
 # --------------------------------------------------------------------------------------
 # entry point: the only place that maps outcomes to exit codes
 # --------------------------------------------------------------------------------------

@@ -17,6 +17,11 @@ def errors_of(overrides, name="rpc"):
     return errs
 
 
+def test_sea_state_may_be_given_as_integer():
+    """sea_state = 2 (a TOML integer naming a choice) is accepted as "2"."""
+    assert load_scenario("rpc", ["ship.sea_state=6"]).ship.sea_state == "6"
+
+
 def test_valid_overrides_load():
     sc = load_scenario("rpc", ["sim.duration=2", "helicopter.m=8.0", "initial.xi_1=[1.0, 2.0, 3.0]",
                                'ship.sea_state="6"'])
@@ -41,7 +46,8 @@ def test_unknown_keys(override, key):
     ("sim.duration=abc", "sim.duration"),         # not TOML: kept as the string 'abc'
     ("sim.duration=true", "sim.duration"),        # bool is not a number
     ("ship.random_phases=1", "ship.random_phases"),
-    ("ship.sea_state=2", "ship.sea_state"),       # number where a string choice is expected
+    ("ship.sea_state=2.5", "ship.sea_state"),     # number that names no choice
+    ("ship.initial_rates=0", "ship.initial_rates"),   # number where a string choice is expected
     ('ship.sea_state="4"', "ship.sea_state"),     # not one of the choices
     ("sim.seed=1.5", "sim.seed"),                 # whole number expected
     ("sim=3", "sim"),                             # a value where a table is expected

@@ -391,11 +391,11 @@ def _raw(name_or_path, seen=()):
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError([f"scenario: {name_or_path}: invalid TOML: {e}"]) from None
     base = data.pop("base", None)
+    data.setdefault("name", default_name)  # a scenario's own name wins over its base's
     if base is not None:
         if not isinstance(base, str) or base in seen:
             raise ScenarioError([f"base: {base!r} is not a valid base scenario"])
         data = _merge(_raw(base, seen + (base,)), data)
-    data.setdefault("name", default_name)
     return data
 
 

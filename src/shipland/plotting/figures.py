@@ -1,0 +1,96 @@
+"""The paper's single-run figures (Figs. 4, 5, 6, 7, 12, 13) from a SimResult."""
+
+import numpy as np
+
+from shipland.experiments.metrics import errors
+from shipland.plotting.style import figure, save
+
+AX = ("x", "y", "z")
+ANG = ("phi", "theta", "psi")
+
+
+def fig4_trajectories(result, path, run=0):
+    """Fig. 4: 3-D trajectories of helicopter and ship (inertial frame, z up)."""
+    fig, _ = figure(1, 1, width=5.5, height=4.5)
+    fig.clf()
+    ax = fig.add_subplot(projection="3d")
+    h = [result.series(f"xi_1_{a}", run) for a in AX]
+    s = [result.series(f"xi_2_{a}", run) for a in AX]
+    ax.plot(*h, label="helicopter $\\xi_1$")
+    ax.plot(*s, label="ship $\\xi_2$")
+    ax.scatter(*[v[:1] for v in h], marker="o", color="C0")
+    ax.scatter(*[v[:1] for v in s], marker="o", color="C1")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.legend(loc="upper left")
+    return save(fig, path)
+
+
+def fig_errors(result, path, run=0, title=None):
+    """Fig. 5 / 8 / 9 / 13 layout: relative position errors and attitude errors."""
+    t, ep, ea = errors(result, run)
+    fig, axs = figure(2, 1, width=6.5)
+    for j, a in enumerate(AX):
+        axs[0, 0].plot(t, ep[:, j], label=f"$\\Delta {a}$")
+    for j, a in enumerate(ANG):
+        axs[1, 0].plot(t, ea[:, j], label=f"$\\Delta\\{a}$")
+    axs[0, 0].set_ylabel("position error [m]")
+    axs[1, 0].set_ylabel("attitude error [rad]")
+    axs[1, 0].set_xlabel("t [s]")
+    for a in axs[:, 0]:
+        a.legend(ncol=3)
+    if title:
+        axs[0, 0].set_title(title)
+    return save(fig, path)
+
+
+def fig6_inputs(result, path, run=0):
+    """Fig. 6: control inputs (main-rotor thrust, tail thrust, flapping angles)."""
+    t = result.series("t", run)
+    fig, axs = figure(2, 2, width=7)
+    for ax, name, unit in zip(axs.flat, ("T_m", "T_t", "a_s", "b_s"), ("N", "N", "rad", "rad")):
+        ax.plot(t, result.series(name, run))
+        ax.set_ylabel(f"${name}$ [{unit}]")
+        ax.set_xlabel("t [s]")
+    return save(fig, path)
+
+
+def fig_wind(result, path, run=0, title=None):
+    """Fig. 7 / 12: external disturbances (forces [N], torques [N m])."""
+    t = result.series("t", run)
+    fig, axs = figure(2, 1, width=6.5)
+    for a in AX:
+        axs[0, 0].plot(t, result.series(f"d_f_{a}", run), label=f"$d_{{f,{a}}}$")
+        axs[1, 0].plot(t, result.series(f"d_tau_{a}", run), label=f"$d_{{\\tau,{a}}}$")
+    axs[0, 0].set_ylabel("force [N]")
+    axs[1, 0].set_ylabel("torque [N m]")
+    axs[1, 0].set_xlabel("t [s]")
+    for a in axs[:, 0]:
+        a.legend(ncol=3)
+    if title:
+        axs[0, 0].set_title(title)
+    return save(fig, path)
+
+
+def fig_estimates(result, path, run=0):
+    """Disturbance estimates against the true lumped disturbances (observer check)."""
+    t = result.series("t", run)
+    fig, axs = figure(2, 3, width=9)
+    for j, a in enumerate(AX):
+        for row, (true, est, unit) in enumerate((("d_1", "d_hat_f", "m/s$^2$"),
+                                                 ("d_2", "d_hat_t", "rad/s$^2$"))):
+            ax = axs[row, j]
+            ax.plot(t, result.series(f"{true}_{a}", run), label="true", lw=0.8)
+            ax.plot(t, result.series(f"{est}_{a}", run), label="estimate")
+            ax.set_ylabel(f"{true} {a} [{unit}]")
+            ax.set_xlabel("t [s]")
+    axs[0, 0].legend()
+    return save(fig, path)
+
+
+def nonblank(path):
+    """Pixel variance of a PNG (tests: a figure is not blank)."""
+    from PIL import Image
+
+    return float(np.asarray(Image.open(path).convert("L"), dtype=float).var())
