@@ -214,20 +214,6 @@ class Form(str, Enum):
     both = "both"
 
 
-def bound_gains(sc):
-    """The gains dict of ``shipland.control.bounds`` and (L_1, L_2, L_3, L_4) of a scenario."""
-    c, o = sc.control, sc.control.observer
-    g = {"p_d": o.p_d}
-    for i in range(8):
-        for name in ("alpha", "beta", "m", "n", "p", "q"):
-            g[f"{name}_{i + 1}"] = getattr(c, name)[i]
-    for i in range(4):
-        g[f"varpi_{i + 1}"] = c.varpi[i]
-    for j in range(1, 13):
-        g[f"lambda_{j}"] = getattr(o, f"lambda_{j}")
-    return g, (o.L_1, o.L_2, o.L_3, o.L_4)
-
-
 @app.command()
 def bounds(
     scenario: ScenarioArg,
@@ -244,16 +230,11 @@ def bounds(
     section; L_1..L_4 from control.observer.
     """
     sc = load_cli_scenario(scenario, sets)
-    from shipland.control.bounds import theorem2_bounds, theorem4_bounds
+    from shipland.control.bounds import scenario_bounds
     from shipland.sim.io import json_text
 
-    gains, (L1, L2, L3, L4) = bound_gains(sc)
     forms = ("corrected", "printed") if form is Form.both else (form.value,)
-    out = {"scenario": sc.name}
-    for f in forms:
-        out[f] = {"theorem2": theorem2_bounds(gains, L1, L2, form=f),
-                  "theorem4": theorem4_bounds(gains, L3, L4, form=f)}
-    typer.echo(json_text(out), nl=False)
+    typer.echo(json_text({"scenario": sc.name, **scenario_bounds(sc, forms)}), nl=False)
 
 
 @app.command()
@@ -304,9 +285,148 @@ def montecarlo(
     echo(f"wrote {out_dir}/landings.csv, summary.json, landing_points.png")
 
 
+@app.command()
+def compare(
+    scenario: ScenarioArg,
+    controllers: Annotated[str, typer.Option(
+        "--controllers", metavar="A,B,...",
+        help="Comma-separated built-in laws to compare: fixed-time, finite-time, adaptive-smc.")]
+        = "fixed-time,finite-time,adaptive-smc",
+    initial_distance: Annotated[str, typer.Option(
+        "--initial-distance", metavar="D1,D2,...",
+        help="Initial-condition study (Figs. 10-11): initial position errors in metres along "
+             "the paper's [1, 1, 0.9] direction, comma-separated, each > 0; 'none' skips it.")]
+        = "5,10,20,50",
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Output directory for table3.csv, the figures and initial_conditions.csv. "
+             "Default: runs/<scenario name>-compare.")] = None,
+    sets: SetOpt = None,
+):
+    """Compare the fixed-time law with the baselines (Table 3, Figs. 5, 8-11; docs/comparison.md)."""
+    from shipland.experiments import compare as cmp
+
+    errors = []
+    try:
+        names = cmp.parse_list(controllers)
+        errors += ["--" + m for m in cmp.controller_errors(names)]
+    except ValueError as e:
+        errors.append(f"--controllers: {e}")
+    distances = None
+    if initial_distance.strip().lower() != "none":
+        try:
+            distances = cmp.parse_list(initial_distance, float)
+            errors += [m.replace("initial distances:", "--initial-distance:", 1)
+                       for m in cmp.distance_errors(distances)]
+        except ValueError as e:
+            errors.append(f"--initial-distance: {e}")
+    try:
+        sc = load_cli_scenario(scenario, sets)
+    except ScenarioError as e:
+        errors += e.errors
+    if errors:
+        raise CliError(errors)
+    out_dir = out if out is not None else Path("runs") / f"{sc.name}-compare"
+    check_out_dir(out_dir)
+    note(f"comparing {', '.join(names)} on {sc.name} (seed {sc.sim.seed}, common random numbers) ...")
+    res = cmp.compare_study(sc, names, out_dir, distances)
+    echo(cmp.format_table(res.table))
+    if res.initial_conditions:
+        echo("")
+        echo(f"{'controller':<16} {'d0 [m]':>8} {'2 % settling [s]':>17} {'< 0.1 m [s]':>12}  status")
+        for r in res.initial_conditions:
+            echo(f"{r['controller']:<16} {r['initial_distance_m']:>8g} {r['settling_time_s']:>17.4g} "
+                 f"{r['settling_time_10cm_s']:>12.4g}  {r['status']}")
+    echo(f"wrote {', '.join(str(p) for p in res.written)}")
+
+
+ResultDirArg = Annotated[Path, typer.Argument(
+    metavar="RESULT_DIR", help="Result directory written by `shipland run` (timeseries.nc inside).")]
+
+
+def _result_dir(path, need):
+    """A result directory holding one of the files in ``need`` (CliError otherwise)."""
+    p = Path(path)
+    if not p.is_dir():
+        raise CliError([f"RESULT_DIR: {str(p)!r} is not a directory"])
+    if not any((p / n).is_file() for n in need):
+        raise CliError([f"RESULT_DIR: {str(p)!r} holds no {' or '.join(need)} "
+                        f"(write one with `shipland run`"
+                        + (" or `shipland montecarlo`)" if len(need) > 1 else ")")])
+    return p
+
+
+@app.command()
+def animate(
+    result_dir: ResultDirArg,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", "-o", metavar="GIF",
+        help="Output GIF (written atomically). Default: RESULT_DIR/landing.gif.")] = None,
+    fps: Annotated[int, typer.Option(
+        "--fps", metavar="N", min=1, max=100, help="GIF frames per second.")] = 20,
+    stride: Annotated[Optional[int], typer.Option(
+        "--stride", metavar="K", min=1,
+        help="Draw every K-th logged sample. Default: real time at --fps, coarsened to at most "
+             "160 frames (the frame shows the playback speed-up).")] = None,
+    deck_scale: Annotated[float, typer.Option(
+        "--deck-attitude-scale", metavar="F", min=0.0,
+        help="Factor on the drawn deck roll/pitch (1 = true motion; other values are labelled "
+             "as exaggerated in every frame).")] = 1.0,
+):
+    """Animate a run as a GIF: helicopter and moving deck in 3-D, time stamp and phase."""
+    d = _result_dir(result_dir, ("timeseries.nc",))
+    try:
+        from shipland.plotting.animate import animate as make_gif
+    except ImportError as e:
+        raise CliError([f"animate needs matplotlib and Pillow: pip install 'shipland[plot]' ({e})"]) from None
+    note(f"animating {d} ...")
+    path = make_gif(d, out=out, fps=fps, stride=stride, deck_attitude_scale=deck_scale)
+    echo(f"wrote {path}")
+
+
+@app.command()
+def report(
+    result_dir: Annotated[Path, typer.Argument(
+        metavar="RESULT_DIR", help="Run directory (`shipland run`: timeseries.nc) or Monte-Carlo "
+                                   "directory (`shipland montecarlo`: landings.csv).")],
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", "-o", metavar="HTML",
+        help="Output file (self-contained, works offline). Default: RESULT_DIR/report.html.")] = None,
+):
+    """Write an interactive, self-contained HTML report (plotly inline, no network needed)."""
+    d = _result_dir(result_dir, ("timeseries.nc", "landings.csv"))
+    from shipland.plotting.report import write_report
+
+    try:
+        path = write_report(d, out=out)
+    except ImportError as e:
+        raise CliError([str(e)]) from None
+    echo(f"wrote {path}")
+
+
 # --------------------------------------------------------------------------------------
 # entry point: the only place that maps outcomes to exit codes
 # --------------------------------------------------------------------------------------
+
+@app.command()
+def reproduce(
+    out: Annotated[Path, typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Output directory for Figs. 4-14 (PNG + PDF), table3.csv, bounds.json, claims.md "
+             "and the underlying run/study directories.")] = Path("reproduce"),
+    quick: Annotated[bool, typer.Option(
+        "--quick", help="20 instead of 100 Monte-Carlo runs per condition (under 2 minutes "
+                        "with a warm numba cache).")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+):
+    """Regenerate every figure (4-14), Table 3 (both conventions), the bounds and claims.md."""
+    check_out_dir(out)
+    from shipland.experiments.reproduce import reproduce as run_reproduce
+
+    d = run_reproduce(out, quick=quick, progress=not quiet)
+    echo((d / "claims.md").read_text())
+    echo(f"wrote {d}")
+
 
 def _error(line):
     typer.echo(f"error: {line}", err=True)

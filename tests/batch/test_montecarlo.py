@@ -71,13 +71,14 @@ def reference(sc, tmp_path_factory):
 # --------------------------------------------------------------------------------------
 
 def test_wilson_hand_case():
-    # k = 8, n = 10, z = 1.96 (z^2 = 3.8415):  p = 0.8, z^2/n = 0.38415,
-    # centre = (0.8 + 0.192073) / 1.38415 = 0.716738,
-    # half = 1.96 / 1.38415 * sqrt(0.8 * 0.2 / 10 + 3.8415 / 400) = 1.41603 * 0.160012 = 0.226582,
-    # interval = [0.490156, 0.943320]  (the textbook Wilson interval of 8/10: [0.4902, 0.9433]).
+    # k = 8, n = 10, z = 1.959964 (z^2 = 3.841459):  p = 0.8, z^2/n = 0.3841459,
+    # centre = (p + z^2/(2n)) / (1 + z^2/n) = (0.8 + 0.1920729) / 1.3841459 = 0.716740,
+    # half = z / (1 + z^2/n) * sqrt(p (1 - p) / n + z^2 / (4 n^2))
+    #      = 1.416010 * sqrt(0.016 + 0.0096036) = 1.416010 * 0.160011 = 0.226578,
+    # interval = [0.490162, 0.943318]  (the textbook Wilson interval of 8/10: [0.4902, 0.9433]).
     lo, hi = wilson_interval(8, 10)
-    assert lo == pytest.approx(0.490156, abs=2e-5)
-    assert hi == pytest.approx(0.943320, abs=2e-5)
+    assert lo == pytest.approx(0.490162, abs=2e-6)
+    assert hi == pytest.approx(0.943318, abs=2e-6)
     lo0, hi0 = wilson_interval(0, 10)
     assert lo0 == 0.0 and hi0 == pytest.approx(3.8415 / 13.8415, abs=1e-4)   # n z^2/(n + z^2)/n
     lo1, hi1 = wilson_interval(10, 10)
@@ -165,8 +166,8 @@ def test_refuses_mismatched_arguments(sc, reference, tmp_path, capsys):
     for change, expect in (
         (["--seed", "4"], "seed: existing 3, requested 4"),
         (["--runs", "13"], "n_runs: existing 12, requested 13"),
-        (["--set", "turbulence.rotational_scale=0.5"],
-         "turbulence.rotational_scale: existing 1.0, requested 0.5"),
+        (["--set", "dispersion.initial_position_std=0.03"],
+         "dispersion.initial_position_std: existing 0.02, requested 0.03"),
     ):
         args = list(base)
         if change[0] == "--set":
@@ -206,21 +207,22 @@ def test_bad_input_exit_2(tmp_path, capsys, args, expect):
 
 
 def test_diverged_runs_are_counted(tmp_path):
-    # literal printed law in the truth plant (paper fidelity) with a huge, late gust:
-    # some runs land before the gust, the others blow up (non-finite state)
-    sc = load_scenario("mc-d1", ['control.fidelity="paper"', "sim.duration=2",
-                                 "wind.gust_amplitude=1e6", "wind.gust_start=0.9",
-                                 "wind.gust_duration=0.1",
-                                 "wind.gust_direction=[0, 0, 0, 1, 1, 1]"])
+    # literal turbulence units (many runs leave the envelope) plus a 1e308 N m roll gust
+    # at 0.95 s: the runs still airborne then get a non-finite state (diverged), the
+    # early landers touch down; every run must be counted exactly once
+    sc = load_scenario("mc-d1", ["sim.duration=2", "wind.gust_amplitude=1e308",
+                                 "wind.gust_start=0.95", "wind.gust_duration=0.1",
+                                 "wind.gust_direction=[0, 0, 0, 1, 0, 0]"])
     s = run_montecarlo(sc, 16, 1, tmp_path / "mc", chunk=5, threads=1, progress=False)
     rows = read_landings(tmp_path / "mc")
     assert len(rows) == 16 and sum(s["counts"].values()) == 16
-    assert s["counts"]["diverged"] >= 1, s["counts"]
-    assert s["counts"]["diverged"] + s["counts"]["left_envelope"] < 16
+    assert s["counts"]["diverged"] >= 1 and s["counts"]["touchdown"] >= 1, s["counts"]
+    assert s["counts"]["diverged"] == sum(r["status"] == "diverged" for r in rows)
     for r in rows:
         if r["status"] == "diverged":
             assert not r["success"] and r["radius"] is None and "non-finite" in r["reason"]
-    assert s["successes"] <= s["counts"]["touchdown"]
+    assert s["successes"] <= s["counts"]["touchdown"] == s["touchdowns"]
+    assert s["success_rate"] == s["successes"] / 16  # diverged runs count as failures
 
 
 def test_fig14_d1_reduced(tmp_path):

@@ -195,3 +195,24 @@ def theorem4_bounds(gains, L3, L4, form="corrected"):
                           "corrected")
     out["form"] = form
     return out
+
+
+def scenario_gains(sc):
+    """The gains dict of this module and (L_1, L_2, L_3, L_4) from a Scenario's control section."""
+    c, o = sc.control, sc.control.observer
+    g = {"p_d": o.p_d}
+    for i in range(8):
+        for name in ("alpha", "beta", "m", "n", "p", "q"):
+            g[f"{name}_{i + 1}"] = getattr(c, name)[i]
+    for i in range(4):
+        g[f"varpi_{i + 1}"] = c.varpi[i]
+    for j in range(1, 13):
+        g[f"lambda_{j}"] = getattr(o, f"lambda_{j}")
+    return g, (o.L_1, o.L_2, o.L_3, o.L_4)
+
+
+def scenario_bounds(sc, forms=("corrected",)):
+    """{form: {"theorem2": ..., "theorem4": ...}} for a Scenario (``shipland bounds``)."""
+    gains, (L1, L2, L3, L4) = scenario_gains(sc)
+    return {f: {"theorem2": theorem2_bounds(gains, L1, L2, form=f),
+                "theorem4": theorem4_bounds(gains, L3, L4, form=f)} for f in forms}

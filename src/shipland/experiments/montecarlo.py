@@ -24,7 +24,8 @@ removed on the next start). Rerunning with the same scenario, ``n_runs`` and see
 continues: finished chunk files are read, never recomputed. The chunk size is *not*
 part of the identity of a study: resuming with another ``chunk`` reuses every finished
 run and splits only the missing runs into chunks of the new size. Rerunning with another
-scenario content, ``n_runs`` or seed into the same directory is refused
+scenario content (sha256 of the resolved TOML with sim.seed = 0), ``n_runs`` or seed into
+the same directory is refused
 (:class:`ManifestMismatchError`, a ``ValueError``; exit code 2 on the command line),
 before anything is touched. One process at a time may work in a directory (a lock file).
 
@@ -403,7 +404,8 @@ def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=Non
     sc = replace(scenario, sim=replace(scenario.sim, seed=root_seed))
     toml_text = sc.to_toml()
     sc = from_dict(tomllib.loads(toml_text))  # exactly what every worker rebuilds
-    digest = hashlib.sha256(toml_text.encode()).hexdigest()
+    # identity of the scenario content; the seed is recorded (and compared) on its own
+    digest = hashlib.sha256(replace(sc, sim=replace(sc.sim, seed=0)).to_toml().encode()).hexdigest()
     manifest = {"format": FORMAT, "scenario": sc.name, "scenario_sha256": digest,
                 "n_runs": n_runs, "seed": root_seed,
                 "note": "chunk files chunks/chunk-LO-HI.csv hold runs LO..HI-1; the chunk size "

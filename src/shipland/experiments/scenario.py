@@ -163,18 +163,18 @@ class LimitsSpec:
 
 @dataclass(frozen=True)
 class FiniteTimeSpec:
-    k_alpha: tuple = spec([1.3, 1.3, 3.0, 3.0], "", "reaching gains k_alpha [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
-    k_beta: tuple = spec([0.5, 2.5, 2.5, 2.5], "", "surface gains k_beta [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
+    k_alpha: tuple = spec([1.62, 119.0, 29.6, 119.0], "", "reaching gains k_alpha [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
+    k_beta: tuple = spec([0.41, 3.25, 3.25, 3.25], "", "surface gains k_beta [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
     gamma: float = spec(9 / 7, "", "surface exponent gamma in (1, 2) (= q1/p1)", lo=1.0, hi=2.0, lo_open=True, hi_open=True)
     rho: float = spec(5 / 9, "", "reaching exponent rho in (0, 1) (= p2/q2)", lo=0.0, hi=1.0, lo_open=True, hi_open=True)
 
 
 @dataclass(frozen=True)
 class AdaptiveSMCSpec:
-    c: tuple = spec([0.5, 3.0, 3.0, 3.0], "1/s", "linear surface slopes [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
-    phi: float = spec(0.05, "", "boundary-layer width", **POS)
-    gamma_k: float = spec(1.0, "", "adaptation rate of the switching gain", **NONNEG)
-    k0: float = spec(0.5, "", "initial switching gain", **NONNEG)
+    c: tuple = spec([0.52, 3.0, 5.0, 5.0], "1/s", "linear surface slopes [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
+    phi: float = spec(1.0, "", "boundary-layer width", **POS)
+    gamma_k: float = spec(1.3, "", "adaptation rate of the switching gain", **NONNEG)
+    k0: float = spec(0.0, "", "initial switching gain", **NONNEG)
     use_d_hat: bool = spec(True, "", "feed the fixed-time observers' estimate forward")
 
 
@@ -193,10 +193,10 @@ class ControlSpec:
     alpha: tuple = spec([0.02, 1.3, 0.5, 3.0, 2.5, 3.0, 2.5, 3.0], "", "alpha_1..alpha_8 (Sec. 5; "
                         "alpha_3, alpha_4, alpha_7, alpha_8 missing, REVIEW 4)", n=8, **POS)
     beta: tuple = spec([0.5, 1.3, 2.5, 3.0, 2.5, 3.0, 2.5, 3.0], "", "beta_1..beta_8", n=8, **POS)
-    m: tuple = spec([9, 5, 9, 5, 9, 5, 9, 5], "", "exponents m_1..m_8 (odd)", n=8, lo=1, integer=True)
-    n: tuple = spec([5, 3, 5, 3, 5, 3, 5, 3], "", "exponents n_1..n_8 (odd)", n=8, lo=1, integer=True)
-    p: tuple = spec([7, 5, 7, 5, 7, 5, 7, 5], "", "exponents p_1..p_8 (odd)", n=8, lo=1, integer=True)
-    q: tuple = spec([9, 9, 9, 9, 9, 9, 9, 9], "", "exponents q_1..q_8 (odd)", n=8, lo=1, integer=True)
+    m: tuple = spec([9, 5, 9, 5, 9, 5, 9, 5], "", "exponents m_1..m_8 (odd)", n=8, lo=1, hi=999, integer=True)
+    n: tuple = spec([5, 3, 5, 3, 5, 3, 5, 3], "", "exponents n_1..n_8 (odd)", n=8, lo=1, hi=999, integer=True)
+    p: tuple = spec([7, 5, 7, 5, 7, 5, 7, 5], "", "exponents p_1..p_8 (odd)", n=8, lo=1, hi=999, integer=True)
+    q: tuple = spec([9, 9, 9, 9, 9, 9, 9, 9], "", "exponents q_1..q_8 (odd)", n=8, lo=1, hi=999, integer=True)
     varpi: tuple = spec([0.4, 0.4, 0.1, 0.1], "", "mu-function thresholds varpi_1..varpi_4 (printed eps_i)", n=4, **POS)
     observer: ObserverSpec = section(ObserverSpec)
     guard: GuardSpec = section(GuardSpec)
@@ -244,7 +244,7 @@ class NoiseSpec:
     position_std: float = spec(0.0, "m", "measurement noise on the relative position", **NONNEG)
     velocity_std: float = spec(0.0, "m/s", "measurement noise on the relative velocity", **NONNEG)
     attitude_std: float = spec(0.0, "rad", "measurement noise on the attitude", **NONNEG)
-    delay: float = spec(0.0, "s", "measurement delay (rounded to control samples)", **NONNEG)
+    delay: float = spec(0.0, "s", "measurement delay (rounded to control samples)", lo=0.0, hi=10.0)
 
 
 @dataclass(frozen=True)
@@ -304,10 +304,31 @@ class Scenario:
 # structural checks (exponents, gains, observers, timing, phases)
 # --------------------------------------------------------------------------------------
 
-def structural_errors(sc):
-    """Cross-field rules of the paper and of the engine, one message per violation."""
+MAX_STEPS = 10_000_000      # integration steps per run (memory of logs, noise and turbulence)
+MAX_LOG_ROWS = 1_000_000    # logged rows per run
+
+
+def _observer_errors(o):
+    """Theorems 1 and 3 gain conditions for the four observers (11), (12), (31), (32)."""
     errors = []
-    c = sc.control
+    for obs, (a, b, c3, L_name) in (
+        ("(11)", ("lambda_1", "lambda_2", "lambda_3", "L_1")),
+        ("(12)", ("lambda_4", "lambda_5", "lambda_6", "L_2")),
+        ("(31)", ("lambda_7", "lambda_8", "lambda_9", "L_3")),
+        ("(32)", ("lambda_10", "lambda_11", "lambda_12", "L_4")),
+    ):
+        msgs = observer_gain_errors(getattr(o, a), getattr(o, b), getattr(o, c3), getattr(o, L_name),
+                                    o.p_d, names=(a, b, c3))
+        for msg in msgs:
+            name = msg.split(" = ", 1)[0]      # messages start with the offending gain
+            extra = f" (control.observer.{L_name})" if "4 L" in msg else ""
+            errors.append(f"control.observer.{name}: observer {obs}: {msg}{extra}")
+    return errors
+
+
+def _exponent_errors(c):
+    """Odd exponents, m > n, p < q < 2p and m/n - p/q > 1 (surfaces), p < q (reaching laws)."""
+    errors = []
     for i in range(8):
         j = i + 1
         m, n, p, q = c.m[i], c.n[i], c.p[i], c.q[i]
@@ -321,34 +342,135 @@ def structural_errors(sc):
                 errors.append(f"control.q[{i}]: surface {j} needs p_{j} < q_{j} < 2 p_{j} (got p={p}, q={q})")
             if not m / n - p / q > 1:
                 errors.append(f"control.m[{i}]: surface {j} needs m_{j}/n_{j} - p_{j}/q_{j} > 1 "
-                              f"(got {m / n - p / q:.4g})")
-        elif not p < q:
+                              f"(got m={m}, n={n}, p={p}, q={q}: {m / n - p / q:.4g})")
+        elif not p < q:  # reaching laws (18), (23), (35), (36)
             errors.append(f"control.p[{i}]: reaching law {j} needs p_{j} < q_{j} (got p={p}, q={q})")
-    o = c.observer
-    for (a, b, l3, L_, names) in (
-        (o.lambda_1, o.lambda_2, o.lambda_3, o.L_1, ("lambda_1", "lambda_2", "lambda_3")),
-        (o.lambda_4, o.lambda_5, o.lambda_6, o.L_2, ("lambda_4", "lambda_5", "lambda_6")),
-        (o.lambda_7, o.lambda_8, o.lambda_9, o.L_3, ("lambda_7", "lambda_8", "lambda_9")),
-        (o.lambda_10, o.lambda_11, o.lambda_12, o.L_4, ("lambda_10", "lambda_11", "lambda_12")),
-    ):
-        for msg in observer_gain_errors(a, b, l3, L_, o.p_d, names=names):
-            errors.append(f"control.observer: {msg}")
-    ratio = 1.0 / (sc.sim.dt * sc.sim.control_rate_hz)
-    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-        errors.append(f"sim.control_rate_hz: {sc.sim.control_rate_hz:g} Hz must be 1/dt divided by a "
-                      f"whole number (1/dt = {1 / sc.sim.dt:g} Hz)")
-    if sc.sim.log_rate_hz > 1.0 / sc.sim.dt:
-        errors.append(f"sim.log_rate_hz: {sc.sim.log_rate_hz:g} Hz exceeds the integration rate {1 / sc.sim.dt:g} Hz")
-    if sc.mission.mode == "landing" and sc.mission.switch == "time" and not sc.mission.t_switch < sc.sim.duration:
-        errors.append(f"mission.t_switch: {sc.mission.t_switch:g} s must lie inside sim.duration = "
-                      f"{sc.sim.duration:g} s")
-    if sc.mission.mode != "approach":
-        x0 = to_state(sc, np.zeros(3))[0]
-        if x0[2] - x0[14] <= sc.mission.z_touchdown:
-            errors.append(f"mission.z_touchdown: {sc.mission.z_touchdown:g} m must be below the initial "
-                          f"relative height {x0[2] - x0[14]:g} m")
-    if sc.mission.mode == "approach" and sc.mission.switch == "hover":
-        errors.append("mission.switch: 'hover' needs mission.mode = 'landing'")
+    return errors
+
+
+def _timing_errors(s):
+    """Integration, control, log and step-count rules of [sim]."""
+    errors = []
+    rate = 1.0 / s.dt                                   # integration rate (finite: dt >= 5e-324 > 0)
+    ratio = rate / s.control_rate_hz
+    if not (math.isfinite(ratio) and ratio >= 1.0 - 1e-9 and abs(ratio - round(ratio)) <= 1e-9 * ratio):
+        errors.append(f"sim.control_rate_hz: {s.control_rate_hz:g} Hz must be the integration rate "
+                      f"1/sim.dt = {rate:g} Hz divided by a whole number (got {ratio:.6g})")
+    steps = s.duration / s.dt
+    if not steps >= 1.0 - 1e-9:
+        errors.append(f"sim.duration: {s.duration:g} s must be at least one integration step "
+                      f"sim.dt = {s.dt:g} s")
+    elif not steps <= MAX_STEPS:
+        errors.append(f"sim.duration: {s.duration:g} s at sim.dt = {s.dt:g} s is {steps:.4g} steps; "
+                      f"at most {MAX_STEPS:.0e} steps per run are allowed")
+    if s.log_rate_hz > rate:
+        errors.append(f"sim.log_rate_hz: {s.log_rate_hz:g} Hz exceeds the integration rate "
+                      f"1/sim.dt = {rate:g} Hz")
+    elif not s.log_rate_hz * s.duration >= 1.0 - 1e-9:
+        errors.append(f"sim.log_rate_hz: {s.log_rate_hz:g} Hz logs less than once in sim.duration = "
+                      f"{s.duration:g} s (must be >= 1/duration = {1.0 / s.duration:.4g} Hz)")
+    elif math.isfinite(steps) and steps <= MAX_STEPS and s.log_rate_hz * s.duration > MAX_LOG_ROWS:
+        errors.append(f"sim.log_rate_hz: {s.log_rate_hz:g} Hz over sim.duration = {s.duration:g} s is "
+                      f"{s.log_rate_hz * s.duration:.4g} log rows; at most {MAX_LOG_ROWS:.0e} are allowed")
+    return errors
+
+
+def _disturbance_errors(sc):
+    """Turbulence sampling, gust, fault and sensor-delay rules (they must act inside the run)."""
+    errors = []
+    s, w, f, nz = sc.sim, sc.wind, sc.faults, sc.noise
+    rate = 1.0 / s.dt
+    if sc.turbulence.enabled and sc.turbulence.rate_hz > rate:
+        errors.append(f"turbulence.rate_hz: {sc.turbulence.rate_hz:g} Hz exceeds the integration rate "
+                      f"1/sim.dt = {rate:g} Hz")
+    if w.gust_amplitude > 0 and not w.gust_start < s.duration:
+        errors.append(f"wind.gust_start: {w.gust_start:g} s is not inside sim.duration = {s.duration:g} s, "
+                      f"so wind.gust_amplitude = {w.gust_amplitude:g} would never act")
+    active = [f"faults.{k} = {v:g}" for k, v, off in (
+        ("thrust_mult", f.thrust_mult, 1.0), ("thrust_add", f.thrust_add, 0.0),
+        ("torque_mult", f.torque_mult, 1.0)) if v != off]
+    active += [f"faults.torque_add[{i}] = {v:g}" for i, v in enumerate(f.torque_add) if v != 0.0]
+    if active and not f.start < s.duration:
+        errors.append(f"faults.start: {f.start:g} s is not inside sim.duration = {s.duration:g} s, so "
+                      f"{', '.join(active)} would never act (set faults.start)")
+    if not nz.delay < s.duration:
+        errors.append(f"noise.delay: {nz.delay:g} s must be shorter than sim.duration = {s.duration:g} s")
+    return errors
+
+
+def _limit_errors(sc):
+    """Robust-mode actuator limits and thrust guard must allow hover (and descent)."""
+    errors = []
+    c, h = sc.control, sc.helicopter
+    lim = c.limits
+    if not lim.T_m_min < lim.T_m_max:
+        errors.append(f"control.limits.T_m_min: {lim.T_m_min:g} N must be below "
+                      f"control.limits.T_m_max = {lim.T_m_max:g} N")
+    elif c.fidelity == "robust":
+        m_hi = h.m * (1.0 + sc.dispersion.mass_pct / 100.0)
+        m_lo = h.m * (1.0 - sc.dispersion.mass_pct / 100.0)
+        if not m_hi * h.g < lim.T_m_max:
+            errors.append(f"control.limits.T_m_max: {lim.T_m_max:g} N cannot hold the hover thrust "
+                          f"m g = {m_hi * h.g:.4g} N (helicopter.m = {h.m:g} kg incl. dispersion.mass_pct)")
+        if not lim.T_m_min < m_lo * h.g:
+            errors.append(f"control.limits.T_m_min: {lim.T_m_min:g} N is not below the hover thrust "
+                          f"m g = {m_lo * h.g:.4g} N (helicopter.m = {h.m:g} kg incl. dispersion.mass_pct)")
+    if c.fidelity == "robust":
+        if not c.guard.Pi13_min_g < 1.0:
+            errors.append(f"control.guard.Pi13_min_g: {c.guard.Pi13_min_g:g} g must be below 1 g (the hover "
+                          f"demand), else the helicopter cannot descend")
+        if not c.guard.tilt_max_deg < sc.envelope.max_tilt_deg:
+            errors.append(f"control.guard.tilt_max_deg: {c.guard.tilt_max_deg:g} deg must be below "
+                          f"envelope.max_tilt_deg = {sc.envelope.max_tilt_deg:g} deg")
+    return errors
+
+
+def _mission_errors(sc):
+    """Phase logic: switch, touchdown threshold, desired height, initial state inside the envelope."""
+    errors = []
+    mi, s = sc.mission, sc.sim
+    if mi.mode == "landing" and mi.switch == "time" and not mi.t_switch < s.duration:
+        errors.append(f"mission.t_switch: {mi.t_switch:g} s must lie inside sim.duration = "
+                      f"{s.duration:g} s")
+    if mi.switch == "hover" and mi.mode != "landing":
+        errors.append(f"mission.switch: 'hover' needs mission.mode = 'landing' (got mission.mode = "
+                      f"{mi.mode!r})")
+    x0 = [float(v) for v in to_state(sc, np.zeros(3))[0]]   # Python floats: overflow -> inf, no warning
+    dz = x0[2] - x0[14]
+    if mi.mode != "approach" and not dz > mi.z_touchdown:
+        errors.append(f"mission.z_touchdown: {mi.z_touchdown:g} m must be below the initial "
+                      f"relative height {dz:g} m (initial.xi_1[2] - initial.xi_2[2])")
+    zd = sc.control.xi_d[2]
+    if mi.mode != "descent" and not zd > mi.z_touchdown:
+        errors.append(f"control.xi_d[2]: desired relative height {zd:g} m must be above "
+                      f"mission.z_touchdown = {mi.z_touchdown:g} m (the deck)")
+    max_tilt = math.radians(sc.envelope.max_tilt_deg)
+    phi_at = 0 if sc.initial.angle_order == "phi,theta,psi" else 2   # where phi is listed
+    for k, name, at in ((6, "phi", phi_at), (7, "theta", 1)):
+        if not abs(x0[k]) < max_tilt:
+            errors.append(f"initial.eta_1[{at}]: |{name}_1| = {abs(x0[k]):g} rad is beyond "
+                          f"envelope.max_tilt_deg = {sc.envelope.max_tilt_deg:g} deg at t = 0")
+    dist = math.hypot(x0[0] - x0[12], x0[1] - x0[13], x0[2] - x0[14])
+    if not dist < sc.envelope.max_distance:
+        errors.append(f"initial.xi_1: initial distance {dist:g} m to the ship is beyond "
+                      f"envelope.max_distance = {sc.envelope.max_distance:g} m")
+    return errors
+
+
+def structural_errors(sc):
+    """Cross-field rules of the paper and of the engine, one message per violation.
+
+    Runs on a scenario whose single fields are already valid (types, finiteness and
+    ranges: ``schema.build``). Every message names the dotted key, the value and the
+    rule; all violations are returned at once.
+    """
+    c = sc.control
+    errors = _exponent_errors(c)          # REVIEW 2.10, 2.18
+    errors += _observer_errors(c.observer)  # Theorems 1 and 3 (REVIEW 2.9, 2.17)
+    errors += _timing_errors(sc.sim)
+    errors += _disturbance_errors(sc)
+    errors += _limit_errors(sc)
+    errors += _mission_errors(sc)
     return errors
 
 

@@ -1,8 +1,8 @@
-"""The paper's single-run figures (Figs. 4, 5, 6, 7, 12, 13) from a SimResult."""
+"""The paper's single-run figures (Figs. 4, 6, 7, 12) from a SimResult; the error figures
+(Figs. 5, 8, 9, 13) are ``shipland.plotting.compare.plot_errors``."""
 
 import numpy as np
 
-from shipland.experiments.metrics import errors
 from shipland.plotting.style import figure, save
 
 AX = ("x", "y", "z")
@@ -24,24 +24,6 @@ def fig4_trajectories(result, path, run=0):
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.legend(loc="upper left")
-    return save(fig, path)
-
-
-def fig_errors(result, path, run=0, title=None):
-    """Fig. 5 / 8 / 9 / 13 layout: relative position errors and attitude errors."""
-    t, ep, ea = errors(result, run)
-    fig, axs = figure(2, 1, width=6.5)
-    for j, a in enumerate(AX):
-        axs[0, 0].plot(t, ep[:, j], label=f"$\\Delta {a}$")
-    for j, a in enumerate(ANG):
-        axs[1, 0].plot(t, ea[:, j], label=f"$\\Delta\\{a}$")
-    axs[0, 0].set_ylabel("position error [m]")
-    axs[1, 0].set_ylabel("attitude error [rad]")
-    axs[1, 0].set_xlabel("t [s]")
-    for a in axs[:, 0]:
-        a.legend(ncol=3)
-    if title:
-        axs[0, 0].set_title(title)
     return save(fig, path)
 
 

@@ -58,7 +58,7 @@ def plot_landing_points(conditions, path, title=None, circles=CIRCLES):
     ax.set_xlabel("relative touchdown position x = x_1 - x_2 [m]")
     ax.set_ylabel("relative touchdown position y = y_1 - y_2 [m]")
     ax.grid(True, linewidth=0.3)
-    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    ax.legend(loc="best", fontsize=8, framealpha=0.9)
     if title:
         ax.set_title(title, fontsize=10)
     fig.tight_layout()

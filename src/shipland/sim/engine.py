@@ -150,6 +150,21 @@ def measure(t, x, p, noise, k_ctrl, y):
     relative_state(y[:N_X], y[Y_REL:Y_REL + 12])
 
 
+@numba.njit(cache=True, nogil=True)
+def state_event(x, p):
+    """(status, info) of a plant state: ``diverged`` (info: first non-finite index),
+    ``left_envelope`` (info: 6/7 tilt, INFO_DISTANCE distance) or ``running`` (info -1)."""
+    for i in range(N_X):
+        if not np.isfinite(x[i]):
+            return STATUS_DIVERGED, i
+    if abs(x[6]) > p.max_tilt or abs(x[7]) > p.max_tilt:
+        return STATUS_LEFT_ENVELOPE, 6 if abs(x[6]) > p.max_tilt else 7
+    dist = np.sqrt((x[0] - x[12]) ** 2 + (x[1] - x[13]) ** 2 + (x[2] - x[14]) ** 2)
+    if dist > p.max_distance:
+        return STATUS_LEFT_ENVELOPE, INFO_DISTANCE
+    return STATUS_RUNNING, -1
+
+
 def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
              log, summary):
     """Integrate one run; fills ``log`` (rows at log_every) and ``summary`` (N_S)."""
@@ -217,6 +232,12 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
                 row[L_DIAG + i] = d[i]
             n_log += 1
         # -- events ----------------------------------------------------------------
+        if k == 0:  # the initial state itself (dispersion can put it outside the envelope)
+            ev, info = state_event(x, p)
+            if ev != STATUS_RUNNING:
+                status = ev
+                summary[S_INFO] = info
+                break
         if descent_phase and rel[2] <= p.z_td:
             status = STATUS_TOUCHDOWN
             summary[S_TD_T] = t
@@ -230,27 +251,13 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
             break
         # -- plant -----------------------------------------------------------------
         rk4_plant(t, x, ua, w, p, h, xn, work)
-        bad = -1
-        for i in range(N_X):
-            if not np.isfinite(xn[i]):
-                bad = i
-                break
-        if bad >= 0:
-            status = STATUS_DIVERGED
-            summary[S_INFO] = bad
-            t = t + h
-            break
-        for i in range(N_X):
-            x[i] = xn[i]
-        if abs(x[6]) > p.max_tilt or abs(x[7]) > p.max_tilt:
-            status = STATUS_LEFT_ENVELOPE
-            summary[S_INFO] = 6 if abs(x[6]) > p.max_tilt else 7
-            t = t + h
-            break
-        dist = np.sqrt((x[0] - x[12]) ** 2 + (x[1] - x[13]) ** 2 + (x[2] - x[14]) ** 2)
-        if dist > p.max_distance:
-            status = STATUS_LEFT_ENVELOPE
-            summary[S_INFO] = INFO_DISTANCE
+        ev, info = state_event(xn, p)
+        if ev == STATUS_RUNNING or ev == STATUS_LEFT_ENVELOPE:
+            for i in range(N_X):
+                x[i] = xn[i]                   # a diverged run keeps its last finite state
+        if ev != STATUS_RUNNING:
+            status = ev
+            summary[S_INFO] = info
             t = t + h
             break
     if status == STATUS_RUNNING:

@@ -1,0 +1,79 @@
+"""Roll the built-in fixed-time controller through the ShipLanding-v0 gymnasium env.
+
+Trains nothing: at every env step the library's controller (``builtin_control``: RPC
+approach, hover switch, RAC descent) samples the env's measurement and returns rotor
+inputs u = [T_m, T_t, a_s, b_s]; ``tau_gamma_of`` turns them into the env's action
+[T_m, tau_gamma] (Eq. 4), which the env allocates back to rotor inputs and applies to
+the truth plant. Prints the episode return and the final status.
+
+    pip install 'shipland[rl]'
+    python examples/gym_rollout.py                     # scenario "landing", seed 0
+    python examples/gym_rollout.py --scenario rac --seed 3
+"""
+
+import argparse
+import time
+
+import numpy as np
+
+
+def rollout(scenario="landing", seed=0, overrides=(), control_period=None, quiet=False,
+            record=False):
+    """One episode under the built-in controller; returns (return, last info, steps, states)
+    (``states``: the true plant state after every step if ``record``, else None)."""
+    import gymnasium
+
+    import shipland.envs  # noqa: F401 - registers ShipLanding-v0
+    from shipland.control.cascade import builtin_control
+    from shipland.experiments.scenario import load_scenario
+    from shipland.models.helicopter import tau_gamma_of
+    from shipland.sim import layout as L
+
+    sc = load_scenario(scenario, list(overrides))
+    # the controller was designed for its own rate (scenario sim.control_rate_hz): step the env
+    # at that period so the loop is the one `shipland run` simulates
+    period = control_period or sc.ctrl_every * sc.sim.dt
+    env = gymnasium.make("ShipLanding-v0", scenario=sc, control_period=period)
+    # root seed = seed, run 0: the same realisation as `shipland run SCENARIO --seed SEED`
+    env.reset(seed=seed, options={"run": 0, "root_seed": seed})
+    base = env.unwrapped
+    p = base.params[0]
+    c = np.zeros(L.N_C)  # the controller's whole state (observers, filter, phase)
+    u = np.zeros(4)
+    total, steps, info = 0.0, 0, {}
+    states = [base.state.copy()] if record else None
+    t0 = time.perf_counter()
+    while True:
+        builtin_control(base.t, c, base.measurement, p, u, base.control_period)
+        action = np.array((u[0],) + tuple(tau_gamma_of(u, p)), dtype=np.float32)
+        # (in the robust fidelity the controller's limited inputs lie inside action_space)
+        _, reward, terminated, truncated, info = env.step(action)
+        total += reward
+        steps += 1
+        if record:
+            states.append(base.state.copy())
+        if terminated or truncated:
+            break
+    if not quiet:
+        td = info.get("touchdown")
+        where = (f", touchdown radius {td['radius']:.3f} m, sink {td['vz']:.3f} m/s, "
+                 f"success {'yes' if td['success'] else 'no'}") if td else ""
+        print(f"{scenario}: {steps} steps of {period:g} s, t = {info['t']:.3f} s, "
+              f"status {info['status']}{where}")
+        print(f"episode return {total:.3f}  ({time.perf_counter() - t0:.1f} s wall)")
+    env.close()
+    return total, info, steps, (np.array(states) if record else None)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenario", default="landing")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="scenario override, e.g. --set sim.duration=10")
+    args = ap.parse_args(argv)
+    rollout(args.scenario, args.seed, args.set)
+
+
+if __name__ == "__main__":
+    main()

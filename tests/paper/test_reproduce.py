@@ -1,0 +1,58 @@
+"""`shipland reproduce --quick` writes every figure, Table 3, bounds and claims, and the
+claims it reports are the numbers in its own result files."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from shipland.experiments.reproduce import figure_paths, reproduce
+from shipland.plotting.figures import nonblank
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    d = tmp_path_factory.mktemp("reproduce")
+    reproduce(d, quick=True, progress=False)
+    return d
+
+
+def test_every_listed_file_exists_and_figures_are_not_blank(out):
+    for p in figure_paths(out):
+        assert p.is_file() and p.stat().st_size > 1000, p
+        if p.suffix == ".png":
+            assert nonblank(p) > 10.0, f"{p.name} looks blank"
+        else:
+            assert p.read_bytes()[:5] == b"%PDF-"
+    for name in ("table3.csv", "bounds.json", "claims.json", "claims.md"):
+        assert (out / name).is_file()
+    rows = list(csv.DictReader(open(out / "table3.csv")))
+    assert {r["convention"] for r in rows} == {"integral", "paper"}
+    assert {r["metric"] for r in rows} == {"IAE", "ITAE"}
+    b = json.loads((out / "bounds.json").read_text())
+    assert b["rpc"]["corrected"]["theorem2"]["T_max"] > 0
+
+
+def test_claims_match_result_files(out):
+    claims = json.loads((out / "claims.json").read_text())
+    md = (out / "claims.md").read_text()
+    for c in claims:
+        assert c["status"] in ("reproduced", "partly", "not reproduced")
+        assert c["ours"] in md and c["paper"] in md
+    by_id = {str(c["id"]): c for c in claims}
+    # Table 3 numbers are those of table3.csv (paper convention)
+    t3 = {(r["controller"], r["metric"], r["convention"]): r for r in csv.DictReader(open(out / "table3.csv"))}
+    r = t3[("fixed-time", "IAE", "paper")]
+    assert by_id["T3-fixed-time-IAE"]["ours"] == " / ".join(f"{float(r[a]):.4g}" for a in "xyz")
+    # touchdown of the RAC run
+    td = json.loads((out / "runs" / "rac" / "summary.json").read_text())["touchdown"]
+    assert f"radius {td['radius']:.3f} m" in by_id["12"]["ours"]
+    # Monte-Carlo D1
+    s = json.loads((out / "montecarlo" / "mc-d1" / "summary.json").read_text())
+    assert by_id["14-D1"]["ours"].startswith(f"{s['touchdowns_within_m']['0.4']} of {s['n_runs']}")
+    radii = [float(x["radius"]) for x in csv.DictReader(open(out / "montecarlo" / "mc-d1" / "landings.csv"))
+             if x["status"] == "touchdown"]
+    assert np.isclose(max(radii), s["radius_max"])
