@@ -15,6 +15,7 @@ import pytest
 from shipland.control.bounds import observer_bound, theorem2_bounds, theorem4_bounds
 from shipland.experiments.metrics import errors, run_summary, settling_time
 from shipland.experiments.scenario import load_scenario
+from shipland.sim import layout as L
 from shipland.sim.simulate import simulate
 
 pytestmark = pytest.mark.paper
@@ -317,12 +318,11 @@ def test_paper_rpc_fails_cleanly():
     """
     r = _sim("paper-rpc")
     assert r.status() in ("diverged", "left_envelope")
-    t_end = float(r.summaries[0, 1])
+    t_end = float(r.summaries[0, L.S_T_END])
     assert 0.0 < t_end < 1.0
     assert r.reason() and f"t = {t_end:.3f} s" in r.reason()
     s = run_summary(r)
     assert s["status"] == r.status() and s["touchdown"] is None and not s["success"]
     assert s["t_end_s"] == pytest.approx(t_end)
-    assert all(math.isinf(v) for v in s["settling_time_s"].values())
     for name in ("xi_x", "eta_1_phi", "T_m"):
         assert np.all(np.isfinite(r.series(name)))

@@ -138,6 +138,11 @@ def _table3(path):
             for r in rows}
 
 
+def _f(v):
+    """A JSON number back to float (write_json stores inf as "inf" and NaN as null)."""
+    return float("nan") if v is None else float(v)
+
+
 def _status(ok, partly=False):
     return "reproduced" if ok else ("partly" if partly else "not reproduced")
 
@@ -161,8 +166,8 @@ def collect_claims(out):
         claims.append(dict(id=cid, claim=claim, paper=paper, ours=ours, status=status,
                            reason=reason, source=source))
 
-    pos = lambda s: max(s["settling_time_s"][a] for a in "xyz")  # noqa: E731
-    att = lambda s: max(s["settling_time_s"][a] for a in ("phi", "theta", "psi"))  # noqa: E731
+    pos = lambda s: max(_f(s["settling_time_s"][a]) for a in "xyz")  # noqa: E731
+    att = lambda s: max(_f(s["settling_time_s"][a]) for a in ("phi", "theta", "psi"))  # noqa: E731
     add(1, "relative position -> 0 (z -> 0.5 m) within 8 s (Fig. 5)", "8 s",
         f"ideal {pos(ideal):.2f} s, robust {pos(rpc):.2f} s (2 % band)",
         _status(pos(ideal) <= 8.0, pos(rpc) <= 9.0),
@@ -171,7 +176,7 @@ def collect_claims(out):
     add(2, "paper-rpc (printed law in the truth plant) is stable", "stable",
         f"{prpc['status']} at {prpc['t_end_s']:.2f} s", _status(prpc["status"] == "completed"),
         "the initial demand Pi_13 < 0 tilts the thrust beyond 60 deg (REVIEW 2.11)", "runs/paper-rpc")
-    tmax = bounds["rpc"]["corrected"]["theorem2"]["T_max"]
+    tmax = _f(bounds["rpc"]["corrected"]["theorem2"]["T_max"])
     add(3, "8 s verifies that the bound of Theorem 2 is reasonable", "bound ~ 8 s",
         f"corrected T_max = {tmax:.1f} s", _status(False, pos(rpc) <= tmax),
         "the corrected bound holds but is ~20x loose; it says nothing about 8 s", "bounds.json")
@@ -216,8 +221,8 @@ def collect_claims(out):
         f"over {', '.join(sorted(ft, key=float))} m", _status(spread_fx < 0.25 * min(ft.values()),
                                                              spread_fx < spread_fn),
         "fixed-time bounds the on-surface time, but the reaching phase still grows", "compare_robust")
-    zs = rac["settling_time_s"]["z"]
-    ra = max(rac["settling_time_s"][a] for a in ("phi", "theta", "psi"))
+    zs = _f(rac["settling_time_s"]["z"])
+    ra = att(rac)
     td = rac["touchdown"] or {}
     add(11, "RAC: relative altitude and attitude -> 0 within 1 s (Fig. 13)", "1 s",
         f"altitude {zs:.2f} s, attitude {ra:.2f} s, touchdown {td.get('time_s', float('nan')):.2f} s",
