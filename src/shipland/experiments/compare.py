@@ -399,7 +399,7 @@ def structural_gains(sc, law, scale, shape):
         k_alpha_g = scale * w_g * beta_s^c beta_r / c, w = 1 (position groups) or
         ``shape`` (attitude groups).
     adaptive-smc: c_g = alpha_s + beta_s (the slope of the fixed-time manifold at unit
-        error), k0 = 0, gamma_k = scale, phi = ``shape``.
+        error), gamma_k = scale, (phi, k0) = ``shape`` (a bare number is phi, k0 = 0).
     Returns the control-section overrides as a dict.
     """
     c = sc.control
@@ -410,8 +410,9 @@ def structural_gains(sc, law, scale, shape):
         ka = [scale * w[g] * kb[g] * c.beta[2 * g + 1] / cs[g] for g in range(4)]
         return {"k_alpha": tuple(ka), "k_beta": tuple(kb)}
     if law == "adaptive-smc":
+        phi, k0 = (shape, 0.0) if np.ndim(shape) == 0 else shape
         return {"c": tuple(c.alpha[2 * g] + c.beta[2 * g] for g in range(4)),
-                "k0": 0.0, "gamma_k": float(scale), "phi": float(shape)}
+                "k0": float(k0), "gamma_k": float(scale), "phi": float(phi)}
     raise ValueError(f"no structural gains for {law!r}")
 
 
@@ -435,47 +436,52 @@ def _evaluate(sc):
     return feedback_effort(r), iae, r
 
 
-def _bisect_scale(sc, law, shape, target, rtol, lo=1e-2, hi=1e3, max_iter=30):
-    """Gain scale with effort(scale) = target: bracket by doubling/halving from 1, then
-    geometric bisection (the effort grows with the scale). None if no bracket exists."""
+def _match_scale(sc, law, shape, target, rtol, scan=(0.125, 256.0), stop=3.0, max_iter=12):
+    """The largest gain scale whose effort does not exceed ``target``.
+
+    The effort is not monotone in the scale for every law (a too weak adaptive SMC
+    converges slowly, overshoots and spends more), so the scale is scanned upwards
+    by factors of 2 over ``scan`` (stopping once the effort exceeds ``stop * target``),
+    and the last up-crossing E(s_i) <= target < E(s_i+1) is refined by geometric
+    bisection to ``rtol``. The IAE decreases with the scale, so this is the best
+    baseline that spends no more than the target. None if no crossing exists.
+    """
 
     def point(s):
         E, iae, _ = _evaluate(with_baseline_gains(sc, law, structural_gains(sc, law, s, shape)))
         return s, E, iae
 
-    a = b = None
-    pt = point(1.0)
-    n = 1
-    while n < max_iter:
-        if pt[1] < target:
-            a = pt
-        else:
-            b = pt
-        if a is not None and b is not None:
+    pts = []
+    s = scan[0]
+    while s <= scan[1]:
+        pts.append(point(s))
+        if pts[-1][1] > stop * target:
             break
-        s = pt[0] * (2.0 if b is None else 0.5)
-        if not lo <= s <= hi:
-            return None
-        pt = point(s)
-        n += 1
-    if a is None or b is None:
+        s *= 2.0
+    n = len(pts)
+    cross = [i for i in range(n - 1) if pts[i][1] <= target < pts[i + 1][1]]
+    if not cross:
         return None
+    a, b = pts[cross[-1]], pts[cross[-1] + 1]
     best = min((a, b), key=lambda q: abs(q[1] - target))
-    while n < max_iter and abs(best[1] - target) > rtol * target:
+    it = 0
+    while it < max_iter and abs(best[1] - target) > rtol * target:
         pt = point(math.sqrt(a[0] * b[0]))
-        n += 1
-        if pt[1] < target:
+        it += 1
+        if pt[1] <= target:
             a = pt
         else:
             b = pt
         best = min((best, pt), key=lambda q: abs(q[1] - target))
     if abs(best[1] - target) > 5 * rtol * target:
         return None
-    return {"scale": best[0], "effort": best[1], "iae_sum": best[2], "evaluations": n}
+    return {"scale": best[0], "effort": best[1], "iae_sum": best[2], "evaluations": n + it}
 
 
 FT_SHAPES = (0.5, 1.0, 2.0, 4.0)                   # attitude / position reaching-gain ratio
-ASMC_SHAPES = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)   # boundary-layer width phi
+# adaptive SMC: (boundary layer phi, initial gain k0). phi <= 2: a wider layer than the
+# initial |s| ~ 2.6 m/s of the position loop would never saturate (no sliding mode left).
+ASMC_SHAPES = tuple((phi, k0) for phi in (0.1, 0.2, 0.5, 1.0, 2.0) for k0 in (0.0, 0.5, 1.0))
 
 
 def calibrate_baselines(scenario="rpc", ft_shapes=FT_SHAPES, asmc_shapes=ASMC_SHAPES,
@@ -484,9 +490,10 @@ def calibrate_baselines(scenario="rpc", ft_shapes=FT_SHAPES, asmc_shapes=ASMC_SH
 
     On ``scenario`` with turbulence off (same initial state, seed, wind and waves):
     1. E* = feedback_effort of the fixed-time controller;
-    2. for each baseline and each value of its one free shape parameter (finite-time:
-       attitude/position reaching ratio; adaptive SMC: boundary layer phi), bisect the
-       gain scale so that its effort equals E* (within ``rtol``);
+    2. for each baseline and each value of its free shape parameters (finite-time:
+       attitude/position reaching ratio; adaptive SMC: boundary layer phi and initial
+       gain k0), find the largest gain scale whose effort does not exceed E*
+       (:func:`_match_scale`; equal to E* within ``rtol``);
     3. keep the shape with the lowest IAE (sum over x, y, z, true integral) at matched
        effort -- the best baseline at equal effort, so the baselines are never tuned to lose.
     Gains are rounded to ``digits`` significant digits. Returns a dict per law with the
@@ -505,7 +512,7 @@ def calibrate_baselines(scenario="rpc", ft_shapes=FT_SHAPES, asmc_shapes=ASMC_SH
     for law, shapes in (("finite-time", ft_shapes), ("adaptive-smc", asmc_shapes)):
         cands = []
         for shape in shapes:
-            res = _bisect_scale(sc, law, shape, E_ref, rtol)
+            res = _match_scale(sc, law, shape, E_ref, rtol)
             if res is not None:
                 res["shape"] = shape
                 cands.append(res)

@@ -419,27 +419,31 @@ def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=Non
     if out_dir.exists() and not out_dir.is_dir():
         raise MonteCarloError([f"out: {str(out_dir)!r} exists and is not a directory"])
     mpath = out_dir / "manifest.json"
-    if out_dir.is_dir() and not mpath.exists():
-        foreign = [p.name for p in out_dir.iterdir()
-                   if p.name != ".lock" and not (p.name.startswith(".") and p.name.endswith(".tmp"))]
-        if foreign:
-            raise ManifestMismatchError([f"{out_dir} is not empty and holds no Monte-Carlo "
-                                         f"manifest.json ({', '.join(sorted(foreign)[:5])}); "
-                                         f"refusing to write into it; choose another --out"])
-    if mpath.exists():
-        _check_manifest(out_dir, manifest, toml_text)  # before touching anything
     chunk_dir = out_dir / "chunks"
-    chunk_dir.mkdir(parents=True, exist_ok=True)
 
-    with _Lock(out_dir):
+    def check_existing():
         if mpath.exists():
-            _check_manifest(out_dir, manifest, toml_text)  # again, under the lock
-        else:
+            _check_manifest(out_dir, manifest, toml_text)
+        elif out_dir.is_dir():
+            foreign = [p.name for p in out_dir.iterdir()
+                       if p.name != ".lock" and not (p.name.startswith(".") and p.name.endswith(".tmp"))]
+            if foreign:
+                raise ManifestMismatchError([f"{out_dir} is not empty and holds no Monte-Carlo "
+                                             f"manifest.json ({', '.join(sorted(foreign)[:5])}); "
+                                             f"refusing to write into it; choose another --out"])
+
+    check_existing()  # before touching anything
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with _Lock(out_dir):
+        check_existing()  # again, under the lock (another process may have started meanwhile)
+        if not mpath.exists():
             for p in out_dir.iterdir():
                 if p.name.startswith(".") and p.name.endswith(".tmp"):
                     p.unlink(missing_ok=True)
+            write_json(mpath, manifest)  # first: a directory with any of our files has one
+        if not (out_dir / "scenario.toml").is_file():
             atomic_write_text(out_dir / "scenario.toml", toml_text)
-            write_json(mpath, manifest)
+        chunk_dir.mkdir(exist_ok=True)
         done = _done_chunks(chunk_dir, n_runs, note)
         n_reused = len(done)
         missing = [i for i in range(n_runs) if i not in done]

@@ -66,13 +66,16 @@ def _require_plotly():
 # --------------------------------------------------------------------------------------
 
 def flatten(d, prefix=""):
-    """Nested dict -> [(dotted key, value)], lists kept as values."""
+    """Nested dict -> [(dotted key, value)]; lists of dicts are indexed, other lists kept."""
     rows = []
     for k in d:
         v = d[k]
         key = f"{prefix}.{k}" if prefix else str(k)
         if isinstance(v, dict):
             rows += flatten(v, key)
+        elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            for i, x in enumerate(v):  # e.g. {"runs": [...]} of a batch run directory
+                rows += flatten(x, f"{key}[{i}]")
         else:
             rows.append((key, v))
     return rows
