@@ -12,14 +12,17 @@ import os
 from pathlib import Path
 
 __version__ = "0.1.0"
+KERNEL_PACKAGES = ("models", "disturbances", "control", "sim")
 
 
 def _configure_numba_cache():
     """Point numba's on-disk cache at a folder keyed by a hash of this package's source.
 
     Numba invalidates a cached kernel only when *its own* file changes, not when a
-    function it calls (in another file) changes; keying the folder by the whole
-    package makes a stale kernel impossible. ``NUMBA_CACHE_DIR`` overrides this.
+    function it calls (in another file) changes; keying the folder by the source of
+    every package that holds compiled code (models, disturbances, control, sim) makes a
+    stale kernel impossible, while edits to the CLI, experiments or plotting keep the
+    cache. ``NUMBA_CACHE_DIR`` overrides this.
     """
     import numba
 
@@ -27,7 +30,7 @@ def _configure_numba_cache():
         return
     h = hashlib.sha1()
     root = Path(__file__).parent
-    for f in sorted(root.rglob("*.py")):
+    for f in sorted(f for d in KERNEL_PACKAGES for f in (root / d).rglob("*.py")):
         h.update(f.relative_to(root).as_posix().encode())
         h.update(f.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")

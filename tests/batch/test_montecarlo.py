@@ -211,6 +211,16 @@ def test_bad_input_exit_2(tmp_path, capsys, args, expect):
     assert not (tmp_path / "x").exists()
 
 
+def test_library_rejects_bad_arguments(sc, tmp_path):
+    for kw in (dict(n_runs=0), dict(chunk=0), dict(scheduler="local:0"), dict(root_seed=-2)):
+        args = dict(n_runs=4, root_seed=0, chunk=2) | kw
+        with pytest.raises(MonteCarloError) as e:
+            run_montecarlo(sc, args["n_runs"], args["root_seed"], tmp_path / "x",
+                           chunk=args["chunk"], scheduler=kw.get("scheduler"), progress=False)
+        assert isinstance(e.value, ValueError) and e.value.errors
+    assert not (tmp_path / "x").exists()
+
+
 def test_diverged_runs_are_counted(tmp_path):
     # literal turbulence units (many runs leave the envelope) plus a 1e308 N m roll gust
     # at 0.95 s: the runs still airborne then get a non-finite state (diverged), the

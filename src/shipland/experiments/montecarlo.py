@@ -39,6 +39,7 @@ back to this process, which alone writes files (workers need no shared disk).
 import csv
 import hashlib
 import io
+import json
 import math
 import os
 import re
@@ -236,8 +237,6 @@ def _scenario_diff(old_text, new_text, limit=6):
 
 def _check_manifest(out_dir, manifest, toml_text):
     path = out_dir / "manifest.json"
-    import json
-
     try:
         old = json.loads(path.read_text())
     except (OSError, ValueError) as e:

@@ -172,8 +172,8 @@ class FiniteTimeSpec:
 @dataclass(frozen=True)
 class AdaptiveSMCSpec:
     c: tuple = spec([0.52, 3.0, 5.0, 5.0], "1/s", "linear surface slopes [position, attitude, RAC altitude, RAC attitude]", n=4, **POS)
-    phi: float = spec(1.0, "", "boundary-layer width", **POS)
-    gamma_k: float = spec(1.3, "", "adaptation rate of the switching gain", **NONNEG)
+    phi: float = spec(2.0, "", "boundary-layer width", **POS)
+    gamma_k: float = spec(3.08, "", "adaptation rate of the switching gain", **NONNEG)
     k0: float = spec(0.0, "", "initial switching gain", **NONNEG)
     use_d_hat: bool = spec(True, "", "feed the fixed-time observers' estimate forward")
 

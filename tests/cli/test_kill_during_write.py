@@ -1,0 +1,105 @@
+"""SIGKILL at random moments while results are being written (shipland.sim.io).
+
+A child process rewrites ``summary.json`` and ``timeseries.nc`` in a loop with the
+atomic writers and is killed (SIGKILL: no cleanup, no ``finally``) at random moments.
+After every kill each target is a complete file, the old content or the new one (JSON
+parses and is self-consistent; netCDF opens and its data matches its counter), and any
+leftover is a hidden ``.<name>.*.tmp`` file that no result lookup picks up.
+"""
+
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shipland.sim.io import write_json, write_netcdf
+
+xr = pytest.importorskip("xarray")
+
+N = 20000
+CHILD = r"""
+import os, sys
+import numpy as np, xarray as xr
+from shipland.sim.io import write_json, write_netcdf
+d, i = sys.argv[1], int(sys.argv[2])
+print("ready", flush=True)
+while True:
+    i += 1
+    payload = list(range(i, i + {N}))
+    write_json(os.path.join(d, "summary.json"), {{"i": i, "payload": payload, "check": sum(payload)}})
+    ds = xr.Dataset({{"x": (("t",), np.arange({N}, dtype=float) + i)}}, attrs={{"i": i}})
+    write_netcdf(ds, os.path.join(d, "timeseries.nc"))
+""".format(N=N)
+TARGETS = ("summary.json", "timeseries.nc")
+TMP_RE = re.compile(r"^\.(summary\.json|timeseries\.nc)\..+\.tmp$")
+
+
+def write_both(d, i):
+    payload = list(range(i, i + N))
+    write_json(d / "summary.json", {"i": i, "payload": payload, "check": sum(payload)})
+    write_netcdf(xr.Dataset({"x": (("t",), np.arange(N, dtype=float) + i)}, attrs={"i": i}),
+                 d / "timeseries.nc")
+
+
+def read_json(d):
+    data = json.loads((d / "summary.json").read_text())
+    i = data["i"]
+    assert data["payload"] == list(range(i, i + N)) and data["check"] == sum(data["payload"])
+    return i
+
+
+def read_nc(d):
+    with xr.open_dataset(d / "timeseries.nc") as ds:
+        ds.load()
+        i = int(ds.attrs["i"])
+        np.testing.assert_array_equal(ds["x"].values, np.arange(N, dtype=float) + i)
+    return i
+
+
+def test_sigkill_never_leaves_a_broken_result(tmp_path):
+    d = tmp_path / "run"
+    d.mkdir()
+    write_both(d, 0)
+    rng = random.Random(20261214)
+    last_json = last_nc = 0
+    mid_write = rounds = 0
+    deadline = time.monotonic() + 45.0
+    while rounds < 30 and (rounds < 10 or mid_write < 3) and time.monotonic() < deadline:
+        rounds += 1
+        before = {p.name for p in d.iterdir()}
+        child = subprocess.Popen([sys.executable, "-c", CHILD, str(d), str(last_json)],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            assert child.stdout.readline().strip() == "ready", child.stderr.read()
+            time.sleep(rng.uniform(0.0, 0.3))
+        finally:
+            os.kill(child.pid, signal.SIGKILL)
+            child.wait(timeout=30)
+        assert child.returncode == -signal.SIGKILL
+        names = {p.name for p in d.iterdir()}
+        strays = sorted(names - set(TARGETS))
+        assert set(TARGETS) <= names
+        assert all(TMP_RE.match(s) for s in strays), strays
+        mid_write += bool(set(strays) - before)
+        # the targets: complete files, never older than before the kill
+        i_json, i_nc = read_json(d), read_nc(d)
+        assert i_json >= last_json and i_nc >= last_nc
+        assert i_nc <= i_json                        # json is written first in each cycle
+        last_json, last_nc = i_json, i_nc
+        # a result lookup sees the targets only, never a stray temporary file
+        assert sorted(p.name for p in d.glob("*")) == sorted(TARGETS)
+        assert [p.name for p in d.glob("*.json")] == ["summary.json"]
+        assert [p.name for p in d.glob("*.nc")] == ["timeseries.nc"]
+    assert last_json > 0, "the child never completed a write"
+    assert mid_write >= 1, f"no kill landed inside a write in {rounds} rounds"
+    # a later writer replaces the targets normally, stale temporary files do not interfere
+    write_both(d, last_json + 1)
+    assert read_json(d) == read_nc(d) == last_json + 1
