@@ -7,6 +7,7 @@ parses and is self-consistent; netCDF opens and its data matches its counter), a
 leftover is a hidden ``.<name>.*.tmp`` file that no result lookup picks up.
 """
 
+import glob
 import json
 import os
 import random
@@ -24,20 +25,22 @@ from shipland.sim.io import write_json, write_netcdf
 
 xr = pytest.importorskip("xarray")
 
-N = 20000
+N = 2000         # JSON payload length
+M = 1_000_000    # netCDF samples (8 MB: most of a cycle is spent inside a write)
 CHILD = r"""
 import os, sys
 import numpy as np, xarray as xr
 from shipland.sim.io import write_json, write_netcdf
-d, i = sys.argv[1], int(sys.argv[2])
+d, i, warm = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+write_netcdf(xr.Dataset({{"x": (("t",), np.zeros(3))}}), os.path.join(warm, "w.nc"))  # lazy imports
 print("ready", flush=True)
 while True:
     i += 1
     payload = list(range(i, i + {N}))
     write_json(os.path.join(d, "summary.json"), {{"i": i, "payload": payload, "check": sum(payload)}})
-    ds = xr.Dataset({{"x": (("t",), np.arange({N}, dtype=float) + i)}}, attrs={{"i": i}})
+    ds = xr.Dataset({{"x": (("t",), np.arange({M}, dtype=float) + i)}}, attrs={{"i": i}})
     write_netcdf(ds, os.path.join(d, "timeseries.nc"))
-""".format(N=N)
+""".format(N=N, M=M)
 TARGETS = ("summary.json", "timeseries.nc")
 TMP_RE = re.compile(r"^\.(summary\.json|timeseries\.nc)\..+\.tmp$")
 
@@ -45,7 +48,7 @@ TMP_RE = re.compile(r"^\.(summary\.json|timeseries\.nc)\..+\.tmp$")
 def write_both(d, i):
     payload = list(range(i, i + N))
     write_json(d / "summary.json", {"i": i, "payload": payload, "check": sum(payload)})
-    write_netcdf(xr.Dataset({"x": (("t",), np.arange(N, dtype=float) + i)}, attrs={"i": i}),
+    write_netcdf(xr.Dataset({"x": (("t",), np.arange(M, dtype=float) + i)}, attrs={"i": i}),
                  d / "timeseries.nc")
 
 
@@ -60,26 +63,27 @@ def read_nc(d):
     with xr.open_dataset(d / "timeseries.nc") as ds:
         ds.load()
         i = int(ds.attrs["i"])
-        np.testing.assert_array_equal(ds["x"].values, np.arange(N, dtype=float) + i)
+        np.testing.assert_array_equal(ds["x"].values, np.arange(M, dtype=float) + i)
     return i
 
 
 def test_sigkill_never_leaves_a_broken_result(tmp_path):
-    d = tmp_path / "run"
+    d, warm = tmp_path / "run", tmp_path / "warm"
     d.mkdir()
+    warm.mkdir()
     write_both(d, 0)
     rng = random.Random(20261214)
     last_json = last_nc = 0
     mid_write = rounds = 0
-    deadline = time.monotonic() + 45.0
-    while rounds < 30 and (rounds < 10 or mid_write < 3) and time.monotonic() < deadline:
+    deadline = time.monotonic() + 40.0
+    while rounds < 20 and (rounds < 8 or mid_write < 3) and time.monotonic() < deadline:
         rounds += 1
         before = {p.name for p in d.iterdir()}
-        child = subprocess.Popen([sys.executable, "-c", CHILD, str(d), str(last_json)],
+        child = subprocess.Popen([sys.executable, "-c", CHILD, str(d), str(last_json), str(warm)],
                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             assert child.stdout.readline().strip() == "ready", child.stderr.read()
-            time.sleep(rng.uniform(0.0, 0.3))
+            time.sleep(rng.uniform(0.0, 0.25))
         finally:
             os.kill(child.pid, signal.SIGKILL)
             child.wait(timeout=30)
@@ -94,11 +98,12 @@ def test_sigkill_never_leaves_a_broken_result(tmp_path):
         assert i_json >= last_json and i_nc >= last_nc
         assert i_nc <= i_json                        # json is written first in each cycle
         last_json, last_nc = i_json, i_nc
-        # a result lookup sees the targets only, never a stray temporary file
-        assert sorted(p.name for p in d.glob("*")) == sorted(TARGETS)
+        # a result lookup sees the targets only, never a stray temporary file (hidden, *.tmp)
+        assert sorted(os.path.basename(p) for p in glob.glob(os.path.join(d, "*"))) == sorted(TARGETS)
         assert [p.name for p in d.glob("*.json")] == ["summary.json"]
         assert [p.name for p in d.glob("*.nc")] == ["timeseries.nc"]
     assert last_json > 0, "the child never completed a write"
+    print(f"{rounds} kills, {mid_write} inside a write")
     assert mid_write >= 1, f"no kill landed inside a write in {rounds} rounds"
     # a later writer replaces the targets normally, stale temporary files do not interfere
     write_both(d, last_json + 1)

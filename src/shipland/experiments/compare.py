@@ -6,11 +6,12 @@
   ``table3.csv`` and the error figures, and optionally the initial-condition study
   (Figs. 10, 11).
 * :func:`calibrate_baselines` implements the fairness rule of docs/comparison.md: each
-  baseline's gains are fixed up to one scale by the structural correspondence with the
-  fixed-time gains, and the scale is bisected so that the baseline spends the same
-  outer-loop feedback effort (:func:`feedback_effort`) as the fixed-time controller on
-  the same scenario with turbulence off. The results are the defaults of
-  ``FiniteTimeSpec`` / ``AdaptiveSMCSpec`` (experiments/scenario.py).
+  baseline's gains are fixed up to one scale (and a shape parameter searched on a small
+  grid) by the structural correspondence with the fixed-time gains, and the scale is
+  set so that the baseline spends the same outer-loop feedback effort
+  (:func:`feedback_effort`) as the fixed-time controller on the same scenario with
+  turbulence off; the best equal-effort candidate is kept. The results are the
+  defaults of ``FiniteTimeSpec`` / ``AdaptiveSMCSpec`` (experiments/scenario.py).
 
 Controllers are the built-in laws (``control.law``: "fixed-time", "finite-time",
 "adaptive-smc") and user controllers (numba-compiled ``control_step(t, c, y, p, u, h)``,

@@ -73,7 +73,7 @@ def _check_scalar(key, value, default, meta, errors):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         errors.append(f"{key}: {value!r} is not allowed: expected a {rule_text(meta)}")
         return None
-    if not math.isfinite(value):
+    if (isinstance(value, int) and abs(value) > 1e308) or not math.isfinite(value):
         errors.append(f"{key}: {value!r} is not allowed: expected a finite value "
                       f"({rule_text(meta)})")
         return None
