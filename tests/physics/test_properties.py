@@ -109,7 +109,7 @@ def _set(data, key, value):
 
 
 BAD_VALUES = [float("nan"), float("inf"), float("-inf"), "abc", "1.0", True, [1, 2], {"x": 1}]
-ODD_VALUES = [1e308, -1e308, 10**30, -(10**18), 0, 0.0, 5e-324, -1.0, 1e-300]
+ODD_VALUES = [1e308, -1e308, 10**30, -(10**18), 10**400, 0, 0.0, 5e-324, -1.0, 1e-300]
 
 
 @st.composite
@@ -210,7 +210,7 @@ def test_corrupted_dict_gives_scenario_error(accepted_file, case):
 
 
 TEXT_VALUES = ["nan", "inf", "-inf", "1e308", "-1e308", '"abc"', "true", "[]", "{}", "-5", "0",
-               "99999999999999999999", "1979-05-27", "[1, 'a']"]
+               "99999999999999999999", "9" * 400, "1979-05-27", "[1, 'a']"]
 
 
 @st.composite
@@ -254,15 +254,15 @@ def test_corrupted_toml_file_gives_scenario_error(tmp_path_factory, case):
     assert isinstance(sc, Scenario)
 
 
+@pytest.mark.parametrize("key", ["helicopter.m", "sim.seed", "control.m"])
 @pytest.mark.parametrize("value", [10**400, -(10**400)], ids=["+1e400", "-1e400"])
-@pytest.mark.xfail(strict=True, raises=OverflowError,
-                   reason="schema._check_scalar calls math.isfinite on a TOML integer too large "
-                          "for a float and raises OverflowError (schema.py, not owned here)")
-def test_integer_too_large_for_a_float(value):
+def test_integer_too_large_for_a_float(key, value):
+    """TOML integers are unbounded in tomllib; one too large for a float is a clean error."""
     data = copy.deepcopy(VALID_DICT)
-    data["helicopter"]["m"] = value
-    with pytest.raises(ScenarioError):
+    _set(data, key, [value] + list(VALID_DICT["control"]["m"][1:]) if key == "control.m" else value)
+    with pytest.raises(ScenarioError) as exc:
         from_dict(data)
+    assert any(e.startswith(key) for e in exc.value.errors), exc.value.errors
 
 
 @pytest.mark.parametrize("override, key", [

@@ -96,7 +96,7 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     root_seed = sc.sim.seed if root_seed is None else int(root_seed)
     real = [realize(sc, i, root_seed) for i in runs]
     N = len(runs)
-    P = np.array([r[0] for r in real], dtype=L.PARAM_DTYPE)
+    P = np.array([r[0] for r in real], dtype=L.PARAM_DTYPE).view(np.recarray)  # p.m in pure Python too
     X0 = np.array([r[1] for r in real])
     turb = _stack([r[2] for r in real], 6)
     noise = _stack([r[3] for r in real], 9)
