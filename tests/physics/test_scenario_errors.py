@@ -118,3 +118,13 @@ def test_structural_rule_named():
     """Cross-field rules (odd exponents) also name the key."""
     errs = errors_of(["control.m=[9, 5, 9, 5, 9, 5, 9, 4]"])
     assert any(e.startswith("control.m[7]: ") for e in errs)
+
+
+def test_ideal_outer_loop_refused_with_a_descent_phase():
+    """The ideal outer loop applies the designed Pi_1 of RPC; RAC has none (the helicopter
+    would fall freely), so the combination is refused at load time."""
+    for name in ("rac", "landing"):
+        with pytest.raises(ScenarioError) as e:
+            load_scenario(name, ["control.fidelity=ideal-outer-loop"])
+        assert "control.fidelity" in str(e.value) and "approach" in str(e.value)
+    load_scenario("rpc", ["control.fidelity=ideal-outer-loop"])  # approach only: fine

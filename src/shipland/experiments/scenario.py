@@ -435,6 +435,10 @@ def _mission_errors(sc):
     if mi.switch == "hover" and mi.mode != "landing":
         errors.append(f"mission.switch: 'hover' needs mission.mode = 'landing' (got mission.mode = "
                       f"{mi.mode!r})")
+    if sc.control.fidelity == "ideal-outer-loop" and mi.mode != "approach":
+        # the ideal outer loop replaces the RPC thrust by the designed Pi_1; RAC has no Pi_1
+        errors.append(f"control.fidelity: 'ideal-outer-loop' needs mission.mode = 'approach' "
+                      f"(got {mi.mode!r}): the descent (RAC) has no designed Pi_1 to apply")
     x0 = [float(v) for v in to_state(sc, np.zeros(3))[0]]   # Python floats: overflow -> inf, no warning
     dz = x0[2] - x0[14]
     if mi.mode != "approach" and not dz > mi.z_touchdown:
