@@ -91,6 +91,8 @@ import math
 
 import numpy as np
 
+from shipland.disturbances.lti import c2d_zoh, lfilter_tdf2, ss2tf, tf2ss
+
 __all__ = [
     "CHANNELS",
     "CHANNEL_FORMS",
@@ -199,13 +201,9 @@ def discretize(
     ``x_{k+1} = A x_k + B u_k``, ``y_k = C x_k + D u_k`` for an input held constant on
     each interval.
     """
-    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
-    import scipy.signal
     if not h > 0.0:
         raise ValueError("h must be positive")
-    a, b, c, d = scipy.signal.tf2ss(np.atleast_1d(num), np.atleast_1d(den))
-    ad, bd, cd, dd, _ = scipy.signal.cont2discrete((a, b, c, d), h, method="zoh")
-    return ad, bd, cd, dd
+    return c2d_zoh(*tf2ss(num, den), h)
 
 
 def std_ratio(form: str, normalization: str = "std") -> float:
@@ -214,10 +212,10 @@ def std_ratio(form: str, normalization: str = "std") -> float:
     Computed from the H2 norm (continuous Lyapunov equation) of the unit-sigma filter with
     q = 1, scaled by the noise PSD; see the module docstring for the closed forms.
     """
-    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
-    import scipy.signal
+    import scipy.linalg
+
     num, den = shaping_filter(form, 1.0, 1.0, 1.0, normalization)
-    a, b, c, _ = scipy.signal.tf2ss(num, den)
+    a, b, c, _ = tf2ss(num, den)
     p = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
     return float(math.sqrt(noise_psd(normalization) * (c @ p @ c.T).item()))
 
@@ -235,17 +233,17 @@ def _psd_sqrt(p: np.ndarray) -> np.ndarray:
 def _channel_design(
     form: str, L: float, V_wind: float, rate_hz: float, normalization: str
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
-    """Unit-sigma discrete design for scipy.signal.lfilter.
+    """Unit-sigma discrete design for the transposed-direct-form-II filter (lfilter).
 
     Returns (b, a, S, noise_std) where (b, a) is the exact ZOH discrete transfer function,
     S a square root of the stationary covariance of lfilter's state (transposed direct
     form II, i.e. observer canonical form), and noise_std = sqrt(S_w * rate_hz).
     """
-    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
-    import scipy.signal
+    import scipy.linalg
+
     num, den = shaping_filter(form, 1.0, L, V_wind, normalization)
     ad, bd, cd, dd = discretize(num, den, 1.0 / rate_hz)
-    b, a = scipy.signal.ss2tf(ad, bd, cd, dd)
+    b, a = ss2tf(ad, bd, cd, dd)
     b = np.asarray(b, dtype=float).ravel()
     a = np.asarray(a, dtype=float).ravel()
     b, a = b / a[0], a / a[0]
@@ -289,8 +287,6 @@ def turbulence_realization(
     initial filter states, then the ``(n_samples, 6)`` noise array in time-major order,
     so the same rng state and rate give the same leading samples for any duration.
     """
-    import scipy.linalg  # lazy: scipy.signal costs ~1 s at import
-    import scipy.signal
     if not duration >= 0.0:
         raise ValueError("duration must be non-negative")
     if not rate_hz > 0.0:
@@ -314,6 +310,6 @@ def turbulence_realization(
         n = s.shape[0]
         zi = s @ z0[i0 : i0 + n]
         i0 += n
-        y, _ = scipy.signal.lfilter(b, a, noise_std * w[:, ch], zi=zi)
+        y = lfilter_tdf2(b, a, noise_std * w[:, ch], zi)
         out[:, ch] = sigma[ch] * y
     return out

@@ -1,0 +1,41 @@
+"""The small LTI tools used for the turbulence filters agree with scipy.signal exactly."""
+
+import numpy as np
+import pytest
+import scipy.signal
+
+from shipland.disturbances.lti import c2d_zoh, lfilter_tdf2, ss2tf, tf2ss
+from shipland.disturbances.turbulence import shaping_filter
+
+
+@pytest.mark.parametrize("form,L", [("x", 23.0), ("j", 3.0), ("j", 23.0)])
+def test_matches_scipy_signal(form, L):
+    num, den = shaping_filter(form, 2.0, L, 10.0)
+    ours = tf2ss(num, den)
+    ref = scipy.signal.tf2ss(num, den)
+    for a, b in zip(ours, ref):
+        assert np.array_equal(a, b)
+    d_ours = c2d_zoh(*ours, 0.01)
+    d_ref = scipy.signal.cont2discrete(ref, 0.01, method="zoh")[:4]
+    for a, b in zip(d_ours, d_ref):
+        assert np.allclose(a, b, rtol=1e-14, atol=1e-15)
+    b_o, a_o = ss2tf(*d_ours)
+    b_r, a_r = scipy.signal.ss2tf(*d_ref)
+    assert np.allclose(b_o, b_r.ravel(), rtol=1e-12, atol=1e-15) and np.allclose(a_o, a_r)
+    x = np.random.default_rng(0).standard_normal(500)
+    zi = np.random.default_rng(1).standard_normal(len(a_o) - 1)
+    y_ref, _ = scipy.signal.lfilter(b_o, a_o, x, zi=zi)
+    assert np.array_equal(lfilter_tdf2(b_o, a_o, x, zi), y_ref)
+
+
+def test_simulation_does_not_import_scipy_signal():
+    """scipy.signal costs ~1 s at import; a simulation with turbulence must not need it."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from shipland.experiments.scenario import load_scenario; "
+            "from shipland.sim.simulate import simulate; "
+            "simulate(load_scenario('rpc', ['sim.duration=0.05'])); "
+            "print('scipy.signal' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
