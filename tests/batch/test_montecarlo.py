@@ -23,7 +23,8 @@ import pytest
 
 from shipland.cli import main
 from shipland.experiments.montecarlo import (
-    FINAL_STATUSES, TIMING_KEYS, ManifestMismatchError, MonteCarloError, read_landings,
+    FIG14_CONVENTION, FINAL_STATUSES, PAPER_RAC_LAW, TIMING_KEYS, ManifestMismatchError,
+    MonteCarloError, read_landings,
     run_montecarlo, wilson_interval,
 )
 from shipland.experiments.scenario import load_scenario
@@ -32,14 +33,9 @@ from shipland.experiments.scenario import load_scenario
 # (rotational_scale 1) it mixes touchdowns and left_envelope runs, which makes the
 # byte-identity checks cover both kinds of rows.
 SHORT = ["sim.duration=2"]
-# The turbulence convention docs/montecarlo.md finds to reproduce Fig. 14 (its table):
-# std normalisation, force channels x 0.1, no rotational turbulence ...
-FIG14 = ['turbulence.normalization="std"', "turbulence.translational_scale=0.1",
-         "turbulence.rotational_scale=0"]
-# ... with the paper's RAC law and gains (printed law, observer (32) lambda_10 = 3,
-# lambda_12 = 0.5), not the tuned robust rac.toml the mc-d* scenarios inherit.
-PAPER_LAW = ['control.fidelity="paper"', "control.observer.lambda_10=3.0",
-             "control.observer.lambda_12=0.5"]
+# The convention docs/montecarlo.md finds to reproduce Fig. 14, with the paper's RAC law.
+FIG14 = list(FIG14_CONVENTION)
+PAPER_LAW = list(PAPER_RAC_LAW)
 
 
 def final_files(d):

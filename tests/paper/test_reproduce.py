@@ -51,8 +51,11 @@ def test_claims_match_result_files(out):
     td = json.loads((out / "runs" / "rac" / "summary.json").read_text())["touchdown"]
     assert f"radius {td['radius']:.3f} m" in by_id["12"]["ours"]
     # Monte-Carlo D1
-    s = json.loads((out / "montecarlo" / "mc-d1" / "summary.json").read_text())
-    assert by_id["14-D1"]["ours"].startswith(f"{s['touchdowns_within_m']['0.4']} of {s['n_runs']}")
-    radii = [float(x["radius"]) for x in csv.DictReader(open(out / "montecarlo" / "mc-d1" / "landings.csv"))
-             if x["status"] == "touchdown"]
-    assert np.isclose(max(radii), s["radius_max"])
+    for conv in ("literal", "fig14"):
+        d = out / "montecarlo" / conv / "mc-d1"
+        s = json.loads((d / "summary.json").read_text())
+        assert by_id[f"14-D1-{conv}"]["ours"].startswith(
+            f"{s['touchdowns_within_m']['0.4']} of {s['n_runs']}")
+        radii = [float(x["radius"]) for x in csv.DictReader(open(d / "landings.csv"))
+                 if x["status"] == "touchdown"]
+        assert np.isclose(max(radii), s["radius_max"])

@@ -76,6 +76,17 @@ class ManifestMismatchError(MonteCarloError):
 # statistics
 # --------------------------------------------------------------------------------------
 
+
+#: The turbulence convention that reproduces Fig. 14 (docs/montecarlo.md): std normalisation,
+#: force channels x 0.1, no rotational turbulence ...
+FIG14_CONVENTION = ('turbulence.normalization="std"', "turbulence.translational_scale=0.1",
+                    "turbulence.rotational_scale=0")
+#: ... with the paper's RAC law and gains (printed law, observer (32) lambda_10 = 3,
+#: lambda_12 = 0.5) instead of the tuned robust rac.toml that mc-d* inherit.
+PAPER_RAC_LAW = ('control.fidelity="paper"', "control.observer.lambda_10=3.0",
+                 "control.observer.lambda_12=0.5")
+
+
 def wilson_interval(k, n, z=Z95):
     """Wilson score interval of a binomial proportion k/n: (low, high); (0, 1) if n = 0."""
     if n <= 0:

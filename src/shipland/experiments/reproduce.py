@@ -16,6 +16,8 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
+
 from shipland.experiments.scenario import load_scenario
 
 FIGS = {
@@ -24,8 +26,10 @@ FIGS = {
     "fig09": "fig09_errors_adaptive_smc", "fig10_11": "fig10_11_initial_conditions",
     "fig12a": "fig12a_wind_condition_1", "fig12b": "fig12b_wind_condition_2",
     "fig13": "fig13_errors_rac", "fig14": "fig14_landing_points",
+    "fig14b": "fig14_landing_points_fig14_convention",
 }
 MC_STUDIES = {"D1": "mc-d1", "D2": "mc-d2", "D3": "mc-d3"}
+MC_CONVENTIONS = ("literal", "fig14")  # shipped mc-d* / the convention that reproduces Fig. 14
 
 
 def _progress(items, enabled):
@@ -61,7 +65,8 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
     """Regenerate the paper's figures, Table 3, bounds and claims into ``out_dir``."""
     from shipland.control.bounds import scenario_bounds
     from shipland.experiments.compare import compare_study
-    from shipland.experiments.montecarlo import read_landings, run_montecarlo
+    from shipland.experiments.montecarlo import (FIG14_CONVENTION, PAPER_RAC_LAW, read_landings,
+                                                 run_montecarlo)
     from shipland.plotting import figures as F
     from shipland.plotting.compare import plot_errors
     from shipland.plotting.montecarlo import plot_landing_points
@@ -103,16 +108,19 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
             F.fig_wind(r2, out / FIGS["fig12b"], title="Fig. 12: wind condition 2 (RAC)")
             _single("paper-rac", out)
         elif step == "montecarlo":
-            conditions = {}
-            for label, name in MC_STUDIES.items():
-                d = out / "montecarlo" / name
-                if d.exists():
-                    shutil.rmtree(d)  # a reproduction starts from nothing
-                run_montecarlo(load_scenario(name), n_mc, 0, d, progress=False)
-                conditions[label] = read_landings(d / "landings.csv")
-            p = plot_landing_points(conditions, out / (FIGS["fig14"] + ".png"),
-                                    title="Fig. 14: touchdown points (D1, D2, D3)")
-            _copy_figure(p, out / FIGS["fig14"])
+            sets = {"literal": (), "fig14": FIG14_CONVENTION + PAPER_RAC_LAW}
+            for conv in MC_CONVENTIONS:
+                conditions = {}
+                for label, name in MC_STUDIES.items():
+                    d = out / "montecarlo" / conv / name
+                    if d.exists():
+                        shutil.rmtree(d)  # a reproduction starts from nothing
+                    run_montecarlo(load_scenario(name, list(sets[conv])), n_mc, 0, d, progress=False)
+                    conditions[label] = read_landings(d / "landings.csv")
+                stem = FIGS["fig14"] + ("" if conv == "literal" else "_fig14_convention")
+                p = plot_landing_points(conditions, out / (stem + ".png"),
+                                        title=f"Fig. 14: touchdown points (D1, D2, D3), {conv} turbulence")
+                _copy_figure(p, out / stem)
         elif step == "bounds":
             write_json(out / "bounds.json", {name: scenario_bounds(load_scenario(name),
                                                                    ("corrected", "printed"))
@@ -147,6 +155,20 @@ def _status(ok, partly=False):
     return "reproduced" if ok else ("partly" if partly else "not reproduced")
 
 
+def _attitude_time(nc_path, band):
+    """First time after which every relative-attitude error stays within ``band`` [rad]."""
+    import xarray as xr
+
+    with xr.open_dataset(nc_path) as ds:
+        r = ds.isel(run=0)
+        t = r["time"].values
+        e = np.max([np.abs(r[f"eta_{a}"].values) for a in ("phi", "theta", "psi")], axis=0)
+    valid = np.isfinite(e)
+    t, e = t[valid], e[valid]
+    outside = np.nonzero(e > band)[0]
+    return float(t[0]) if outside.size == 0 else float(t[min(outside[-1] + 1, t.size - 1)])
+
+
 def collect_claims(out):
     """The claims of Section 5 with our values, read from the files written by reproduce."""
     out = Path(out)
@@ -159,7 +181,8 @@ def collect_claims(out):
     t3r = _table3(out / "compare_robust" / "table3.csv")
     bounds = _load(out, "bounds.json")
     ic = list(csv.DictReader(open(out / "compare_robust" / "initial_conditions.csv")))
-    mc = {k: _load(out, "montecarlo", v, "summary.json") for k, v in MC_STUDIES.items()}
+    mc = {(conv, k): _load(out, "montecarlo", conv, v, "summary.json")
+          for conv in MC_CONVENTIONS for k, v in MC_STUDIES.items()}
     claims = []
 
     def add(cid, claim, paper, ours, status, reason, source):
@@ -221,24 +244,28 @@ def collect_claims(out):
         f"over {', '.join(sorted(ft, key=float))} m", _status(spread_fx < 0.25 * min(ft.values()),
                                                              spread_fx < spread_fn),
         "fixed-time bounds the on-surface time, but the reaching phase still grows", "compare_robust")
-    zs = _f(rac["settling_time_s"]["z"])
-    ra = att(rac)
     td = rac["touchdown"] or {}
+    t_att = _attitude_time(out / "runs" / "rac" / "timeseries.nc", 0.01)
     add(11, "RAC: relative altitude and attitude -> 0 within 1 s (Fig. 13)", "1 s",
-        f"altitude {zs:.2f} s, attitude {ra:.2f} s, touchdown {td.get('time_s', float('nan')):.2f} s",
-        _status(td.get("time_s", 9) <= 1.0 and ra <= 1.0, td.get("time_s", 9) <= 1.5),
-        "touchdown = relative height <= 1 cm", "runs/rac")
+        f"touchdown (z <= 1 cm) at {_f(td.get('time_s')):.2f} s, |eta_1 - eta_2| <= 0.01 rad "
+        f"from {t_att:.2f} s", _status(_f(td.get("time_s")) <= 1.0 and t_att <= 1.0,
+                                        _f(td.get("time_s")) <= 1.5),
+        "robust RAC (observer gains raised, docs/claims.md)", "runs/rac")
     add(12, "touchdown error x = -0.21 m, y = -0.16 m (radius 0.26 m)", "0.26 m",
         f"x = {td.get('x', float('nan')):.3f}, y = {td.get('y', float('nan')):.3f}, "
         f"radius {td.get('radius', float('nan')):.3f} m", _status(td.get("radius", 9) <= 0.45),
         "one turbulence realisation; x, y are not controlled in RAC", "runs/rac")
-    for k, s in mc.items():
+    for (conv, k), s in mc.items():
         R = 0.4 if k == "D1" else 0.45
         within = s["touchdowns_within_m"].get(f"{R:g}", 0)
-        add(f"14-{k}", f"Fig. 14 {k}: every touchdown within {R} m", f"{s['n_runs']} of {s['n_runs']}",
-            f"{within} of {s['n_runs']} (max radius {s['radius_max'] or float('nan'):.3f} m)",
+        how = ("shipped mc-* scenario: sigma on all six channels, std normalisation, robust RAC"
+               if conv == "literal" else
+               "force turbulence x 0.1, no torque turbulence, the paper's RAC law and gains")
+        add(f"14-{k}-{conv}", f"Fig. 14 {k}: every touchdown within {R} m ({conv} turbulence)",
+            f"{s['n_runs']} of {s['n_runs']}",
+            f"{within} of {s['n_runs']} (max radius {_f(s['radius_max']):.3f} m)",
             _status(within == s["n_runs"], within >= 0.9 * s["n_runs"]),
-            "depends on the unstated turbulence convention (docs/montecarlo.md)", f"montecarlo/{MC_STUDIES[k]}")
+            how + " (docs/montecarlo.md)", f"montecarlo/{conv}/{MC_STUDIES[k]}")
     add("landing", "full dual-phase mission lands (approach, hover, descent, touchdown)", "lands",
         f"{land['status']}, radius {((land['touchdown'] or {}).get('radius', float('nan'))):.3f} m",
         _status(bool(land["success"])), "robust mode, hover switch", "runs/landing")
