@@ -60,7 +60,7 @@ def first_reaction(delay_periods, channel):
     base = ["sim.duration=0.6", f"sim.dt={DT}", f"sim.control_rate_hz={CTRL_HZ}",
             f"sim.log_rate_hz={1 / DT}", "turbulence.enabled=false", "ship.random_phases=false",
             f"noise.delay={delay_periods / CTRL_HZ!r}"]
-    gust = [f"wind.gust_amplitude=2.0", f"wind.gust_start={GUST_T}", "wind.gust_duration=0.2",
+    gust = ["wind.gust_amplitude=2.0", f"wind.gust_start={GUST_T}", "wind.gust_duration=0.2",
             "wind.gust_direction=[0, 0, 1, 0, 0, 0]"]
     a = simulate(load_scenario("rpc", base), log=True, threads=1)
     b = simulate(load_scenario("rpc", base + gust), log=True, threads=1)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from shipland.control.bounds import observer_bound, theorem2_bounds, theorem4_bounds
-from shipland.experiments.metrics import errors, run_summary, settling_time
+from shipland.experiments.metrics import errors, run_summary
 from shipland.experiments.scenario import load_scenario
 from shipland.sim import layout as L
 from shipland.sim.simulate import simulate

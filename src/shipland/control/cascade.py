@@ -28,7 +28,7 @@ from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matvec
 from shipland.sim.layout import (
     C_D_HAT_F, C_D_HAT_T, C_ETA_D, C_INIT, C_KHAT, C_PHASE, C_PI, C_S, C_SAT, C_T_SWITCH,
     C_TAU_G, C_X1, C_X2, C_Z1, C_Z2, C_Z3, C_Z4, C_Z5, C_Z6, C_Z7, C_Z8, LAW_ASMC,
-    LAW_FINITE_TIME, LAW_FIXED_TIME, LAW_OPEN_LOOP, MISSION_APPROACH, MISSION_DESCENT,
+    LAW_FINITE_TIME, LAW_OPEN_LOOP, MISSION_APPROACH, MISSION_DESCENT,
     SWITCH_HOVER, C_X2_DOT, Y_ACC, Y_REL,
 )
 

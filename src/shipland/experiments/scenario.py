@@ -7,7 +7,7 @@ lists what differs; ``base = "name"`` inherits another scenario first.
 
 import math
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
@@ -671,8 +671,3 @@ def pack_params(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
     for i in range(4):
         r[f"u_open_{i}"] = u_open[i]
     return r
-
-
-def with_updates(sc, **sections):
-    """Copy of a scenario with whole sections replaced (``dataclasses.replace`` per section)."""
-    return replace(sc, **sections)

@@ -66,16 +66,16 @@ def _rk4_step(t, x, u, w, p, h, out, work):
     """
     n = x.shape[0]
     k1, k2, k3, k4, xs = work[0], work[1], work[2], work[3], work[4]
-    f(t, x, u, w, p, k1)
+    f(t, x, u, w, p, k1)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + 0.5 * h * k1[i]
-    f(t + 0.5 * h, xs, u, w, p, k2)
+    f(t + 0.5 * h, xs, u, w, p, k2)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + 0.5 * h * k2[i]
-    f(t + 0.5 * h, xs, u, w, p, k3)
+    f(t + 0.5 * h, xs, u, w, p, k3)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + h * k3[i]
-    f(t + h, xs, u, w, p, k4)
+    f(t + h, xs, u, w, p, k4)  # noqa: F821 (bound by specialise)
     for i in range(n):
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -198,7 +198,7 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
             src = ybuf[(k_ctrl - delay) % (delay + 1)] if k_ctrl >= delay else ybuf[0]
             for i in range(N_Y):
                 y[i] = src[i]
-            control(t, c, y, p, u[:4], h * ctrl_every)
+            control(t, c, y, p, u[:4], h * ctrl_every)  # noqa: F821 (bound by specialise)
             for i in range(3):
                 u[4 + i] = c[C_PI + i] if c[C_PHASE] == 0.0 else 0.0
             summary[S_PEAK_TM] = max(summary[S_PEAK_TM], abs(u[0]))
@@ -273,7 +273,7 @@ def _run_batch(t0, X0, C, P, turb, noise, n_steps, h, ctrl_every, log_every,
                logs, summaries, n_logged):
     """Runs i = 0..n-1 of a batch, one after another; logs may have 0 rows (no logging)."""
     for i in range(X0.shape[0]):
-        n_logged[i] = run_one(t0, X0[i], C[i], P[i], turb[i], noise[i], n_steps, h,
+        n_logged[i] = run_one(t0, X0[i], C[i], P[i], turb[i], noise[i], n_steps, h,  # noqa: F821 (bound by specialise)
                                ctrl_every, log_every, logs[i], summaries[i])
 
 
