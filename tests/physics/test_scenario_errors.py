@@ -128,3 +128,17 @@ def test_ideal_outer_loop_refused_with_a_descent_phase():
             load_scenario(name, ["control.fidelity=ideal-outer-loop"])
         assert "control.fidelity" in str(e.value) and "approach" in str(e.value)
     load_scenario("rpc", ["control.fidelity=ideal-outer-loop"])  # approach only: fine
+
+
+def test_simulate_revalidates_a_replaced_scenario():
+    """A Scenario edited with dataclasses.replace bypasses load_scenario; simulate checks
+    it again (here an observer gain that breaks Theorem 1) instead of running it."""
+    from dataclasses import replace
+
+    from shipland.sim.simulate import simulate
+
+    sc = load_scenario("rpc", ["sim.duration=0.01"])
+    bad = replace(sc, control=replace(sc.control, observer=replace(sc.control.observer, lambda_1=1.0)))
+    with pytest.raises(ScenarioError) as e:
+        simulate(bad)
+    assert "lambda_1" in str(e.value)

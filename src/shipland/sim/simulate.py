@@ -12,7 +12,8 @@ import os
 import numpy as np
 
 from shipland.disturbances.turbulence import turbulence_realization
-from shipland.experiments.scenario import pack_params, to_state
+from shipland.experiments.scenario import from_dict, pack_params, to_state
+from shipland.experiments.schema import to_dict
 from shipland.sim import layout as L
 from shipland.sim.engine import batch_kernel
 from shipland.sim.result import SimResult
@@ -91,7 +92,9 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     log : record time series at ``sim.log_rate_hz`` (False: summaries only, faster).
     threads : worker threads (default: all cores); results do not depend on it.
     """
-    sc = scenario
+    # A Scenario from load_scenario is valid; one edited with dataclasses.replace may not
+    # be: validate again (a few ms) so the kernels never see an invalid configuration.
+    sc = from_dict(to_dict(scenario))
     runs = list(range(n_runs) if runs is None else runs)
     root_seed = sc.sim.seed if root_seed is None else int(root_seed)
     real = [realize(sc, i, root_seed) for i in runs]
