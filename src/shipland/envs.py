@@ -38,7 +38,7 @@ ENV_ID = "ShipLanding-v0"
 INFO_DISTANCE = 24  # as shipland.sim.engine: relative distance beyond the envelope
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _command(a, P, h, u, c):
     """Rotor inputs u (7) from the action a = [T_m, tau_gamma (3)] (Eq. 4 allocation), then
     the scenario's actuator limits (robust fidelity), exactly as the built-in controllers."""
@@ -50,7 +50,7 @@ def _command(a, P, h, u, c):
     apply_limits(u, p, h, c)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _advance(t0, x, u, P, turb, h, n_sub, xn, w, ua, work, rel):
     """``n_sub`` RK4 steps of the truth plant with u held (ZOH), the engine's events.
 
@@ -82,12 +82,12 @@ def _advance(t0, x, u, P, turb, h, n_sub, xn, w, ua, work, rel):
     return L.STATUS_RUNNING, -1, n_sub
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _measure(t, x, P, noise, k, y):
     measure(t, x, P[0], noise, k, y)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _tau_gamma(u, P):
     return tau_gamma_of(u, P[0])
 

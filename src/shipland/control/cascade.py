@@ -35,7 +35,7 @@ from shipland.sim.layout import (
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def axis_law(group, slot, e, v, F, d_hat, c, p, h):
     """One channel of the sliding law selected by p.law; returns (Pi, s).
 
@@ -68,12 +68,12 @@ def axis_law(group, slot, e, v, F, d_hat, c, p, h):
     return ntsm_fixed_time(e, v, F, d_hat, al_s, be_s, al_r, be_r, a, b, cc, r1, r2, varpi)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def clamp(x, lo, hi):
     return min(max(x, lo), hi)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def thrust_guard(Pi, p):
     """Thrust-vector guard of the robust mode: Pi_13 >= floor and tilt <= max (REVIEW 2.11).
 
@@ -88,7 +88,7 @@ def thrust_guard(Pi, p):
     return Pi[0] * f, Pi[1] * f, Pi_3
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def attitude_terms(eta, Omega, p):
     """(R_r(eta), eta_dot, R_r_dot Omega - R_r I^-1 (Omega x I Omega)): common part of F2, F4."""
     W = R_r(eta)
@@ -99,20 +99,20 @@ def attitude_terms(eta, Omega, p):
     return W, eta_dot, (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def torque_from_Pi(Pi, eta, p):
     """tau_gamma = I R_r^-1 Pi  (Sec. 4.1 after Eq. 23, Sec. 4.2)."""
     o = matvec(R_r_inv(eta), Pi)
     return p.I_x * o[0], p.I_y * o[1], p.I_z * o[2]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def Pi_from_torque(tau, W, p):
     """Pi = R_r I^-1 tau_gamma (the realised attitude input, used by the observers)."""
     return matvec(W, (tau[0] / p.I_x, tau[1] / p.I_y, tau[2] / p.I_z))
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def apply_limits(u, p, h, c):
     """Actuator limits of the robust mode (thrust, tail thrust, flapping)."""
     if p.limits < 0.5:
@@ -127,7 +127,7 @@ def apply_limits(u, p, h, c):
         c[C_SAT] += h
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def rpc_step(t, c, y, p, u, h):
     """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
     rel = y[Y_REL:Y_REL + 12]
@@ -198,7 +198,7 @@ def rpc_step(t, c, y, p, u, h):
         c[C_D_HAT_T + i] = c[C_Z4 + i]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def rac_step(t, c, y, p, u, h):
     """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
     rel = y[Y_REL:Y_REL + 12]
@@ -248,7 +248,7 @@ def rac_step(t, c, y, p, u, h):
     c[C_D_HAT_F + 2] = c[C_Z6]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def hover_reached(y, c, p):
     """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7)."""
     rel = y[Y_REL:Y_REL + 12]
@@ -260,7 +260,7 @@ def hover_reached(y, c, p):
     return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def open_loop_step(t, c, y, p, u, h):
     """Constant rotor inputs u_open (the hover trim by default; scenario hover-open-loop)."""
     u[0] = p.u_open_0
@@ -269,7 +269,7 @@ def open_loop_step(t, c, y, p, u, h):
     u[3] = p.u_open_3
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def builtin_control(t, c, y, p, u, h):
     """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC."""
     if p.law == LAW_OPEN_LOOP:

@@ -30,7 +30,7 @@ import numba
 from shipland.control.powers import mu_nu_from_x, sig
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def reaching_law(s, alpha_r, beta_r, r1, r2):
     """G(s) = alpha_r sig(s, r1) + beta_r sig(s, r2) (bracket of (18), Lemma 1 form)."""
     if s == 0.0:
@@ -39,7 +39,7 @@ def reaching_law(s, alpha_r, beta_r, r1, r2):
     return math.copysign(alpha_r * math.exp(r1 * ls) + beta_r * math.exp(r2 * ls), s)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _surface_terms(e, v, alpha_s, beta_s, a, b, c):
     """Shared pieces of (16): (s, k, k^(-c), sig(e, a-b-1), x = |v|^(c-1), |k v|^(c-1))."""
     ab = a - b
@@ -60,13 +60,13 @@ def _surface_terms(e, v, alpha_s, beta_s, a, b, c):
     return s, k, k_mc, sig_e, x, kv_cm1
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_surface(e, v, alpha, beta, a, b, c):
     """Nonsingular fixed-time terminal sliding surface s = e + sig(k v, c), Eq. (16)."""
     return _surface_terms(e, v, alpha, beta, a, b, c)[0]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_s_dot(e, v, v_dot, alpha_s, beta_s, a, b, c):
     """Analytic derivative of (16) along e_dot = v (corrected Eq. (17)).
 
@@ -78,7 +78,7 @@ def ntsm_s_dot(e, v, v_dot, alpha_s, beta_s, a, b, c):
     return v + c * kv_cm1 * (k * v_dot - alpha_s * (a - b) * k * k * sig_e * v * v)  # Eq. (17)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_fixed_time(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi):
     """Fixed-time NTSM law (18)/(23)/(35)/(36), corrected per REVIEW §2.10; returns (Pi, s).
 
@@ -98,7 +98,7 @@ def ntsm_fixed_time(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r
     ), s
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def finite_time(e, v, F, d_hat, k_alpha, k_beta, gamma, rho):
     """Finite-time comparator of Remark 9 (reconstruction); returns (Pi, s).
 
@@ -123,7 +123,7 @@ def finite_time(e, v, F, d_hat, k_alpha, k_beta, gamma, rho):
     return -F - d_hat - k_beta / gamma * sig_v - k_alpha * sig(s, rho), s  # Remark 9 law
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def adaptive_smc(e, v, F, d_hat, c_lin, k_hat, phi):
     """Adaptive sliding-mode comparator standing in for reference [50]; returns (Pi, s).
 
@@ -140,7 +140,7 @@ def adaptive_smc(e, v, F, d_hat, c_lin, k_hat, phi):
     return -F - d_hat - c_lin * v - k_hat * sat, s
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def adaptive_smc_k_dot(s, gamma_k):
     """Adaptation rate k_hat_dot = gamma_k |s| of :func:`adaptive_smc` (not from the paper).
 

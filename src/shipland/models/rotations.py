@@ -16,7 +16,7 @@ import numba
 import numpy as np
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_t(eta):
     """Body -> inertial rotation R_t(eta) = Rz(psi) Ry(theta) Rx(phi)  [Sec. 3, R_t1/R_t2]."""
     sf, cf = np.sin(eta[0]), np.cos(eta[0])
@@ -27,7 +27,7 @@ def R_t(eta):
             (-st, ct * sf, ct * cf))
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_r(eta):
     """Euler-rate matrix W(phi, theta): eta_dot = R_r(eta) Omega  [Sec. 3, R_r1/R_r2].
 
@@ -41,7 +41,7 @@ def R_r(eta):
     return ((1.0, sf * tt, cf * tt), (0.0, cf, -sf), (0.0, sf / ct, cf / ct))
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_r_inv(eta):
     """Inverse Euler-rate matrix: Omega = R_r(eta)^-1 eta_dot."""
     sf, cf = np.sin(eta[0]), np.cos(eta[0])
@@ -49,7 +49,7 @@ def R_r_inv(eta):
     return ((1.0, 0.0, -st), (0.0, cf, sf * ct), (0.0, -sf, cf * ct))
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_r_dot(eta, eta_dot):
     """Time derivative of R_r along eta_dot: phi_dot dW/dphi + theta_dot dW/dtheta (REVIEW 2.8)."""
     sf, cf = np.sin(eta[0]), np.cos(eta[0])
@@ -62,7 +62,7 @@ def R_r_dot(eta, eta_dot):
             (0.0, fd * cf / ct + td * sf * st * c2, -fd * sf / ct + td * cf * st * c2))
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def matvec(A, x):
     """A @ x for a 3x3 matrix (tuple rows) and a 3-vector."""
     return (A[0][0] * x[0] + A[0][1] * x[1] + A[0][2] * x[2],
@@ -70,7 +70,7 @@ def matvec(A, x):
             A[2][0] * x[0] + A[2][1] * x[1] + A[2][2] * x[2])
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def matTvec(A, x):
     """A^T @ x for a 3x3 matrix (tuple rows) and a 3-vector."""
     return (A[0][0] * x[0] + A[1][0] * x[1] + A[2][0] * x[2],
@@ -78,7 +78,7 @@ def matTvec(A, x):
             A[0][2] * x[0] + A[1][2] * x[1] + A[2][2] * x[2])
 
 
-@numba.njit(cache=True, nogil=True, inline="always")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def cross(a, b):
     """a x b."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])

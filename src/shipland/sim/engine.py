@@ -36,7 +36,7 @@ from shipland.sim.layout import (
 INFO_DISTANCE = 24  # S_INFO code: relative distance beyond p.max_distance
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def plant_rhs(t, x, u, w, p, out):
     """Truth plant: helicopter (Eq. 3) and ship (Eqs. 5, 6); x (24), u (7), w (6).
 
@@ -80,7 +80,7 @@ def _rk4_step(t, x, u, w, p, h, out, work):
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def disturbance(t, p, turb, out):
     """External wind disturbance w = [d_f (N, inertial), d_tau (N m, body)] at time t.
 
@@ -107,7 +107,7 @@ def disturbance(t, p, turb, out):
             out[i] += turb[k, i]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def apply_faults(t, u, w, p):
     """Actuator faults (Remark 10): multiplicative/additive on thrust and torques after fault_t0."""
     if t < p.fault_t0:
@@ -120,7 +120,7 @@ def apply_faults(t, u, w, p):
     w[5] += (p.fault_torque_mult - 1.0) * tau[2] + p.fault_torque_add_3 * shape
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def true_lumped_disturbances(x, u, w, p, out):
     """The disturbances the observers estimate: d_1 = (R_t1 f_Delta + d_f)/m and
     d_2 = R_r1 I^-1 (tau_Delta + d_tau) (Eqs. 4, 8, 9)."""
@@ -133,7 +133,7 @@ def true_lumped_disturbances(x, u, w, p, out):
         out[3 + i] = d2[i]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def measure(t, x, p, noise, k_ctrl, y):
     """Measurement y = [x (24), ship body accelerations (6), relative state (12)], with
     optional sensor noise on the helicopter position, velocity and attitude (one noise
@@ -150,7 +150,7 @@ def measure(t, x, p, noise, k_ctrl, y):
     relative_state(y[:N_X], y[Y_REL:Y_REL + 12])
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def state_event(x, p):
     """(status, info) of a plant state: ``diverged`` (info: first non-finite index),
     ``left_envelope`` (info: 6/7 tilt, INFO_DISTANCE distance) or ``running`` (info -1)."""
@@ -279,17 +279,17 @@ def _run_batch(t0, X0, C, P, turb, noise, n_steps, h, ctrl_every, log_every,
 
 def make_rk4(f):
     """Compiled RK4 step ``step(t, x, u, w, p, h, out)`` for the right-hand side ``f``."""
-    core = numba.njit(nogil=True)(specialise(_rk4_step, f=f))
+    core = numba.njit(nogil=True, error_model="numpy")(specialise(_rk4_step, f=f))
 
-    @numba.njit(nogil=True)
+    @numba.njit(nogil=True, error_model="numpy")
     def step(t, x, u, w, p, h, out):
         core(t, x, u, w, p, h, out, np.empty((5, x.shape[0])))
 
     return step
 
 
-rk4_plant = numba.njit(cache=True, nogil=True)(specialise(_rk4_step, f=plant_rhs))
-_JIT = dict(cache=True, nogil=True)
+rk4_plant = numba.njit(cache=True, nogil=True, error_model="numpy")(specialise(_rk4_step, f=plant_rhs))
+_JIT = dict(cache=True, nogil=True, error_model="numpy")
 run_batch = numba.njit(**_JIT)(specialise(
     _run_batch, run_one=numba.njit(**_JIT)(specialise(_run_one, control=builtin_control))))
 _USER_KERNELS = {}
@@ -300,6 +300,6 @@ def batch_kernel(control=None):
     if control is None:
         return run_batch
     if control not in _USER_KERNELS:
-        one = numba.njit(nogil=True)(specialise(_run_one, control=control))
-        _USER_KERNELS[control] = numba.njit(nogil=True)(specialise(_run_batch, run_one=one))
+        one = numba.njit(nogil=True, error_model="numpy")(specialise(_run_one, control=control))
+        _USER_KERNELS[control] = numba.njit(nogil=True, error_model="numpy")(specialise(_run_batch, run_one=one))
     return _USER_KERNELS[control]
