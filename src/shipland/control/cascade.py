@@ -94,6 +94,10 @@ def attitude_terms(eta, Omega, p):
     W = R_r(eta)
     eta_dot = matvec(W, Omega)
     a = matvec(R_r_dot(eta, eta_dot), Omega)
+    # DEVIATION: (7), (9), (30) print -Omega_1 x Omega_1 and -R_r1 S(Omega_1) Omega_1, both
+    # identically zero; the gyroscopic term of (3) is -R_r1 I^-1 (Omega_1 x I Omega_1).
+    # Test: tests/paper/test_claims_section5.py::test_observer_convergence_within_corrected_T0
+    # (d_hat_2 matches the true d_2 only if F2 carries this term).
     g = cross(Omega, (p.I_x * Omega[0], p.I_y * Omega[1], p.I_z * Omega[2]))
     b = matvec(W, (g[0] / p.I_x, g[1] / p.I_y, g[2] / p.I_z))
     return W, eta_dot, (a[0] - b[0], a[1] - b[1], a[2] - b[2])
@@ -164,6 +168,8 @@ def rpc_step(t, c, y, p, u, h):
     ref = eta_d if p.filter_literal > 0.5 else X1_k
     # inner loop, Eq. (9): deta_ddot = F2 + Pi2 + d2
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
+    # DEVIATION: (9) prints -eta_ddot_1d (unknown) in F2; the command-filter estimate
+    # hat(eta_ddot_1d) = X2_dot is meant (d2 = ... - eta_ddot_1d + hat(eta_ddot_1d)). Same test.
     F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
     meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
     Q0, c[C_S + 3] = axis_law(GROUP_ATTITUDE, 3, eta1[0] - ref[0], meas2[0], F2[0], c[C_Z4], c, p, h)

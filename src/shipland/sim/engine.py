@@ -129,6 +129,8 @@ def true_lumped_disturbances(x, u, w, p, out):
     tD = tau_Delta(u, p)
     d2 = matvec(R_r(eta), ((tD[0] + w[3]) / p.I_x, (tD[1] + w[4]) / p.I_y, (tD[2] + w[5]) / p.I_z))
     for i in range(3):
+        # DEVIATION: (4) prints Delta f = R_t1 f_Delta + d_f, a force; the acceleration is /m.
+        # Test: tests/physics/test_model_errors.py::test_lumped_disturbances_are_truth_minus_control_model
         out[i] = (a[i] + w[i]) / p.m
         out[3 + i] = d2[i]
 
