@@ -32,10 +32,9 @@ from shipland.control.cascade import apply_limits
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import relative_state
 from shipland.sim import layout as L
-from shipland.sim.engine import apply_faults, disturbance, measure, rk4_plant
+from shipland.sim.engine import apply_faults, disturbance, measure, rk4_plant, state_event
 
 ENV_ID = "ShipLanding-v0"
-INFO_DISTANCE = 24  # as shipland.sim.engine: relative distance beyond the envelope
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -66,17 +65,15 @@ def _advance(t0, x, u, P, turb, h, n_sub, xn, w, ua, work, rel):
             ua[i] = u[i]
         apply_faults(t, ua, w, p)
         rk4_plant(t, x, ua, w, p, h, xn, work)
-        for i in range(L.N_X):
-            if not np.isfinite(xn[i]):
-                relative_state(x, rel)
-                return L.STATUS_DIVERGED, i, j + 1
+        status, info = state_event(xn, p)
+        if status == L.STATUS_DIVERGED:
+            relative_state(x, rel)  # keep the last finite state
+            return status, info, j + 1
         for i in range(L.N_X):
             x[i] = xn[i]
         relative_state(x, rel)
-        if abs(x[6]) > p.max_tilt or abs(x[7]) > p.max_tilt:
-            return L.STATUS_LEFT_ENVELOPE, 6 if abs(x[6]) > p.max_tilt else 7, j + 1
-        if np.sqrt((x[0] - x[12]) ** 2 + (x[1] - x[13]) ** 2 + (x[2] - x[14]) ** 2) > p.max_distance:
-            return L.STATUS_LEFT_ENVELOPE, INFO_DISTANCE, j + 1
+        if status != L.STATUS_RUNNING:
+            return status, info, j + 1
         if rel[2] <= p.z_td:
             return L.STATUS_TOUCHDOWN, -1, j + 1
     return L.STATUS_RUNNING, -1, n_sub

@@ -28,6 +28,7 @@ FIGS = {
     "fig13": "fig13_errors_rac", "fig14": "fig14_landing_points",
     "fig14b": "fig14_landing_points_fig14_convention",
 }
+VECTOR = ("png", "pdf")
 MC_STUDIES = {"D1": "mc-d1", "D2": "mc-d2", "D3": "mc-d3"}
 MC_CONVENTIONS = ("literal", "fig14")  # shipped mc-d* / the convention that reproduces Fig. 14
 
@@ -64,7 +65,7 @@ def _copy_figure(src_png, dst_stem):
 def reproduce(out_dir="reproduce", quick=False, progress=True):
     """Regenerate the paper's figures, Table 3, bounds and claims into ``out_dir``."""
     from shipland.control.bounds import scenario_bounds
-    from shipland.experiments.compare import compare_study
+    from shipland.experiments.compare import FIGURE_TITLES, compare_study
     from shipland.experiments.montecarlo import (FIG14_CONVENTION, PAPER_RAC_LAW, read_landings,
                                                  run_montecarlo)
     from shipland.plotting import figures as F
@@ -91,19 +92,16 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
             compare_study("paper-rpc-ideal", out_dir=out / "compare_ideal")
             shutil.copyfile(out / "compare_ideal" / "table3.csv", out / "table3.csv")
         elif step == "compare-robust":
-            compare_study("rpc", out_dir=out / "compare_robust", initial_distances=distances,
+            c = compare_study("rpc", out_dir=out / "compare_robust", initial_distances=distances,
                               ic_duration=30.0 if not quick else 25.0)
-            d = out / "compare_robust"
-            _copy_figure(d / "fig5_fixed_time.png", out / FIGS["fig05"])
-            _copy_figure(d / "fig8_finite_time.png", out / FIGS["fig08"])
-            _copy_figure(d / "fig9_adaptive_smc.png", out / FIGS["fig09"])
-            _copy_figure(d / "fig10_11_initial_conditions.png", out / FIGS["fig10_11"])
+            for law, key in (("fixed-time", "fig05"), ("finite-time", "fig08"), ("adaptive-smc", "fig09")):
+                plot_errors(c.results[law], out / FIGS[key], title=FIGURE_TITLES[law], formats=VECTOR)
+            _copy_figure(out / "compare_robust" / "fig10_11_initial_conditions.png", out / FIGS["fig10_11"])
         elif step == "rac":
             r = _single("rac", out)
             F.fig_wind(r, out / FIGS["fig12a"], title="Fig. 12: wind condition 1 (RAC)")
-            plot_errors(r, out / "fig13.png", title="Fig. 13: relative altitude and attitude (RAC)")
-            _copy_figure(out / "fig13.png", out / FIGS["fig13"])
-            (out / "fig13.png").unlink()
+            plot_errors(r, out / FIGS["fig13"], title="Fig. 13: relative altitude and attitude (RAC)",
+                        formats=VECTOR)
             r2 = _single("mc-d2", out)
             F.fig_wind(r2, out / FIGS["fig12b"], title="Fig. 12: wind condition 2 (RAC)")
             _single("paper-rac", out)

@@ -9,7 +9,7 @@ AX = ("x", "y", "z")
 ANG = ("phi", "theta", "psi")
 
 
-def plot_errors(result, path, run=0, title=None):
+def plot_errors(result, path, run=0, title=None, formats=("png",)):
     """Figs. 5 / 8 / 9: relative position errors [m] and attitude errors [rad] versus t [s].
 
     Position error xi - xi_d (relative position minus the desired hover offset); attitude
@@ -30,7 +30,7 @@ def plot_errors(result, path, run=0, title=None):
     status = result.status(run)
     head = title or "relative position and attitude errors"
     axs[0, 0].set_title(head if status in ("completed", "touchdown") else f"{head} [{status}]")
-    return save(fig, path, formats=("png",))[0]
+    return save(fig, path, formats=formats)[0]
 
 
 def plot_initial_conditions(rows, results, path):

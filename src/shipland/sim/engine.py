@@ -30,10 +30,9 @@ from shipland.sim.layout import (
     L_TRUE_D, L_U, L_W, L_X, MISSION_APPROACH, N_X, N_Y, S_INFO, S_PEAK_TAU_X,
     S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END, S_T_SWITCH, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X,
     S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED, STATUS_LEFT_ENVELOPE, STATUS_RUNNING,
-    STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL,
+    STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL, INFO_DISTANCE,
 )
 
-INFO_DISTANCE = 24  # S_INFO code: relative distance beyond p.max_distance
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

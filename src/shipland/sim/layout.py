@@ -104,6 +104,7 @@ N_S = 16
 # --- run status -------------------------------------------------------------------------
 STATUS_RUNNING, STATUS_TOUCHDOWN, STATUS_COMPLETED, STATUS_DIVERGED = 0, 1, 2, 3
 STATUS_LEFT_ENVELOPE, STATUS_TIMEOUT = 4, 5
+INFO_DISTANCE = N_X  # S_INFO of left_envelope by distance (else the index of the bad state)
 STATUS_NAMES = {STATUS_RUNNING: "running", STATUS_TOUCHDOWN: "touchdown",
                 STATUS_COMPLETED: "completed", STATUS_DIVERGED: "diverged",
                 STATUS_LEFT_ENVELOPE: "left_envelope", STATUS_TIMEOUT: "timeout"}

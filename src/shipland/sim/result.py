@@ -6,7 +6,7 @@ import numpy as np
 
 from shipland.sim import layout as L
 
-INFO_TEXT = {L.N_X: "relative distance beyond envelope.max_distance"}
+INFO_TEXT = {L.INFO_DISTANCE: "relative distance beyond envelope.max_distance"}
 
 
 @dataclass(frozen=True)
