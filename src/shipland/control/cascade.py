@@ -68,12 +68,12 @@ def axis_law(group, slot, e, v, F, d_hat, c, p, h):
     return ntsm_fixed_time(e, v, F, d_hat, al_s, be_s, al_r, be_r, a, b, cc, r1, r2, varpi)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def clamp(x, lo, hi):
     return min(max(x, lo), hi)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def thrust_guard(Pi, p):
     """Thrust-vector guard of the robust mode: Pi_13 >= floor and tilt <= max (REVIEW 2.11).
 
@@ -88,7 +88,7 @@ def thrust_guard(Pi, p):
     return Pi[0] * f, Pi[1] * f, Pi_3
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def attitude_terms(eta, Omega, p):
     """(R_r(eta), eta_dot, R_r_dot Omega - R_r I^-1 (Omega x I Omega)): common part of F2, F4."""
     W = R_r(eta)
@@ -103,20 +103,20 @@ def attitude_terms(eta, Omega, p):
     return W, eta_dot, (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def torque_from_Pi(Pi, eta, p):
     """tau_gamma = I R_r^-1 Pi  (Sec. 4.1 after Eq. 23, Sec. 4.2)."""
     o = matvec(R_r_inv(eta), Pi)
     return p.I_x * o[0], p.I_y * o[1], p.I_z * o[2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def Pi_from_torque(tau, W, p):
     """Pi = R_r I^-1 tau_gamma (the realised attitude input, used by the observers)."""
     return matvec(W, (tau[0] / p.I_x, tau[1] / p.I_y, tau[2] / p.I_z))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def apply_limits(u, p, h, c):
     """Actuator limits of the robust mode (thrust, tail thrust, flapping)."""
     if p.limits < 0.5:

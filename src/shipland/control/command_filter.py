@@ -8,7 +8,7 @@ frequency ("damping frequency" in the paper). Initialise X1 = eta_1d(0), X2 = 0.
 import numba
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def command_filter_step(X1, X2, eta_d, omega_n, Lambda, h, X1_out, X2_out, X2_dot_out):
     """One explicit Euler step of (10) on 3-vectors; outputs may alias the inputs.
 

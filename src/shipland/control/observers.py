@@ -17,7 +17,7 @@ import math
 import numba
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h, z1_out, z2_out):
     """Euler step of the 3-vector observer (11)/(12)/(32); writes z1_out, z2_out.
 
@@ -42,7 +42,7 @@ def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h, 
         z2_out[i] = z2_i - h * g2 * kap  # Eq. (11)/(12)/(32), z2_dot
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ftdo_scalar_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
     """Euler step of the scalar altitude observer (31); returns (z1_new, z2_new)."""
     kap = z1 - meas  # kappa_z = varsigma_5 - dz_dot

@@ -15,7 +15,7 @@ import math
 import numba
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def sig(x, r):
     """sig^r(x) = |x|^r sign(x), with sig(0) = 0 (REVIEW §1)."""
     if x == 0.0:
@@ -23,7 +23,7 @@ def sig(x, r):
     return math.copysign(abs(x) ** r, x)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def mu_nu_from_x(x, varpi):
     """(mu, nu) from x = |v|^(c-1) >= 0 (callers that already hold log|v| use this).
 
@@ -38,7 +38,7 @@ def mu_nu_from_x(x, varpi):
     return mu, mu / x
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def mu_nu(v, c, varpi):
     """(mu, nu) of Eq. (19)/(24)/(37)/(38) at velocity error v; c = q/p in (1, 2).
 

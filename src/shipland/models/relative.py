@@ -13,7 +13,7 @@ import numba
 from shipland.models.rotations import R_r, R_r_inv, R_t, cross, matTvec, matvec
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ship_inertial_acceleration(x2, acc_body):
     """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [REVIEW 2.5]; acc_body = [V_2_dot, Omega_2_dot]."""
     c = cross((x2[9], x2[10], x2[11]), (x2[6], x2[7], x2[8]))
@@ -21,7 +21,7 @@ def ship_inertial_acceleration(x2, acc_body):
                                                c[2] + acc_body[2]))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def relative_state(x, out):
     """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state x (24)."""
     eta1 = (x[6], x[7], x[8])
@@ -36,7 +36,7 @@ def relative_state(x, out):
         out[9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def relative_Omega(x):
     """Omega = Omega_1 - R_r12 Omega_2 with R_r12 = R_r1^-1 R_r2 [Eq. 7], helicopter body frame."""
     e2 = matvec(R_r((x[15], x[16], x[17])), (x[21], x[22], x[23]))
@@ -44,7 +44,7 @@ def relative_Omega(x):
     return x[9] - o[0], x[10] - o[1], x[11] - o[2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def reconstruct_ship(x1, rel, out):
     """Remark 4: ship state [xi_2, eta_2, V_2, Omega_2] (12) from the helicopter state
     x1 (12) and the relative measurement rel = [xi, V, eta, eta_dot] (12)."""

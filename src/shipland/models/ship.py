@@ -61,7 +61,7 @@ def consistent_rates(zeta, vartheta, varrho):
     return -(np.asarray(zeta) / np.asarray(vartheta)) * np.cos(varrho)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ship_accelerations(t, x2, p, i0=0):
     """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
 
@@ -80,7 +80,7 @@ def ship_accelerations(t, x2, p, i0=0):
     )
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ship_disturbance(t, p):
     """Bounded ship disturbances [d_t1, d_t2, d_t3, d_s1, d_s2, d_s3] of Eq. (6):
     sinusoids of amplitude d_* and frequency dship_omega with seeded phases (0 by default)."""
@@ -93,7 +93,7 @@ def ship_disturbance(t, p):
             p.d_s2 * np.sin(ws + p.dship_phase_5), p.d_s3 * np.sin(ws + p.dship_phase_6))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ship_rhs(t, x2, p, out, i0=0):
     """Derivative of the 12-element ship state [Eqs. 5, 6] held at x2[i0:i0 + 12],
     written into out[i0:i0 + 12]."""

@@ -35,7 +35,7 @@ from shipland.sim.layout import (
 
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def plant_rhs(t, x, u, w, p, out):
     """Truth plant: helicopter (Eq. 3) and ship (Eqs. 5, 6); x (24), u (7), w (6).
 
@@ -79,7 +79,7 @@ def _rk4_step(t, x, u, w, p, h, out, work):
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def disturbance(t, p, turb, out):
     """External wind disturbance w = [d_f (N, inertial), d_tau (N m, body)] at time t.
 
@@ -106,7 +106,7 @@ def disturbance(t, p, turb, out):
             out[i] += turb[k, i]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def apply_faults(t, u, w, p):
     """Actuator faults (Remark 10): multiplicative/additive on thrust and torques after fault_t0."""
     if t < p.fault_t0:
@@ -134,7 +134,7 @@ def true_lumped_disturbances(x, u, w, p, out):
         out[3 + i] = d2[i]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def measure(t, x, p, noise, k_ctrl, y):
     """Measurement y = [x (24), ship body accelerations (6), relative state (12)], with
     optional sensor noise on the helicopter position, velocity and attitude (one noise
@@ -151,7 +151,7 @@ def measure(t, x, p, noise, k_ctrl, y):
     relative_state(y[:N_X], y[Y_REL:Y_REL + 12])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def state_event(x, p):
     """(status, info) of a plant state: ``diverged`` (info: first non-finite index),
     ``left_envelope`` (info: 6/7 tilt, INFO_DISTANCE distance) or ``running`` (info -1)."""
@@ -251,7 +251,8 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
         if k == n_steps:
             break
         # -- plant -----------------------------------------------------------------
-        rk4_plant(t, x, ua, w, p, h, xn, work)
+        rk4_plant(t, x, (ua[0], ua[1], ua[2], ua[3], ua[4], ua[5], ua[6]),
+                  (w[0], w[1], w[2], w[3], w[4], w[5]), p, h, xn, work)
         ev, info = state_event(xn, p)
         if ev == STATUS_RUNNING or ev == STATUS_LEFT_ENVELOPE:
             for i in range(N_X):
