@@ -7,12 +7,18 @@ Keys:
   plant, sea state 2, turbulence, fixed-time controller at 1 kHz), compile excluded;
 * ``realtime_factor``: simulated seconds per wall second of one run;
 * ``mc_runs_per_s``: Monte-Carlo throughput of 20 s runs on all cores (no time-series log);
-* ``numpy_reference_s_per_sim_s``: the *same* code run as plain Python/numpy
-  (``NUMBA_DISABLE_JIT=1``, in a child process because numba's switch is process-wide),
-  in wall seconds per simulated second; ``speedup_vs_numpy`` is the ratio;
+* ``numpy_reference_s_per_sim_s``: the *same* step run as plain Python/numpy in this
+  process (``simulate(..., backend="python")``: every compiled callee rebound to its
+  Python source), in wall seconds per simulated second; ``speedup_vs_numpy`` is the ratio;
 * ``compile_s``: time to compile every kernel from an empty cache (child process);
 * ``cached_start_s``: time for a fresh process to import and run a 0.01 s simulation
-  with a warm cache.
+  with a warm cache;
+* ``libm_calls_per_step``: distinct elementary-function values (sin, cos, exp, log, ...)
+  one step needs (``libm_floor.py``); ``libm_ns_per_call``: their cost as independent C
+  math-library calls; ``libm_floor_run_s`` = calls x cost x steps, the lower bound of a
+  20 s run for any scalar code calling the C math library; ``floor_over_single`` is
+  libm_floor_run_s / single_run_s (1.0 would be at the floor); ``mc_limit_runs_per_s`` =
+  cores / libm_floor_run_s.
 Speed is never asserted in the test suite; docs/performance.md records these figures.
 """
 
@@ -55,6 +61,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke test)")
     args = ap.parse_args()
 
+    from libm_floor import libm_ns_per_call, math_calls_per_step
+
     from shipland.experiments.scenario import load_scenario
     from shipland.sim.simulate import default_threads, simulate
 
@@ -74,14 +82,20 @@ def main():
     mc = n / (time.perf_counter() - t)
 
     ref_duration = 0.05 if args.quick else 0.2
-    _, ref = child(CHILD.format(name=SCENARIO, sets=[f"sim.duration={ref_duration}"]),
-                   {"NUMBA_DISABLE_JIT": "1"})
+    ref_sc = load_scenario(SCENARIO, [f"sim.duration={ref_duration}"])
+    t = time.perf_counter()
+    simulate(ref_sc, log=False, threads=1, backend="python")
+    ref = time.perf_counter() - t
     with tempfile.TemporaryDirectory() as d:
         load_c, run_c = child(CHILD.format(name=SCENARIO, sets=["sim.duration=0.01"]),
                               {"NUMBA_CACHE_DIR": d})
         load_w, run_w = child(CHILD.format(name=SCENARIO, sets=["sim.duration=0.01"]),
                               {"NUMBA_CACHE_DIR": d})
     numpy_per_sim_s = ref / ref_duration
+    calls = math_calls_per_step(load_scenario(SCENARIO, ["sim.duration=0.05" if args.quick else "sim.duration=0.3"]))
+    n_calls = sum(calls.values())
+    ns_call = libm_ns_per_call(calls)
+    floor = n_calls * ns_call * 1e-9 * sc.n_steps
     out = {
         "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
         "cores": default_threads(),
@@ -94,6 +108,11 @@ def main():
         "speedup_vs_numpy": numpy_per_sim_s * sc.sim.duration / single,
         "compile_s": run_c - run_w,
         "cached_start_s": load_w + run_w,
+        "libm_calls_per_step": n_calls,
+        "libm_ns_per_call": ns_call,
+        "libm_floor_run_s": floor,
+        "floor_over_single": floor / single,
+        "mc_limit_runs_per_s": default_threads() / floor,
     }
     print(json.dumps(out, indent=2))
 

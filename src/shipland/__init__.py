@@ -9,10 +9,12 @@ Public API::
 
 import hashlib
 import os
+import shutil
 from pathlib import Path
 
 __version__ = "0.1.0"
 KERNEL_PACKAGES = ("models", "disturbances", "control", "sim")
+KEEP_CACHES = 8  # kernel caches (one per source version) kept on disk, most recently used first
 
 
 def _configure_numba_cache():
@@ -22,7 +24,8 @@ def _configure_numba_cache():
     function it calls (in another file) changes; keying the folder by the source of
     every package that holds compiled code (models, disturbances, control, sim) makes a
     stale kernel impossible, while edits to the CLI, experiments or plotting keep the
-    cache. ``NUMBA_CACHE_DIR`` overrides this.
+    cache. ``NUMBA_CACHE_DIR`` overrides this. Only the ``KEEP_CACHES`` most recently
+    used folders are kept; older ones (earlier source versions) are deleted.
     """
     import numba
 
@@ -34,7 +37,22 @@ def _configure_numba_cache():
         h.update(f.relative_to(root).as_posix().encode())
         h.update(f.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    numba.config.CACHE_DIR = str(base / "shipland" / "numba" / h.hexdigest()[:16])
+    folder = base / "shipland" / "numba" / h.hexdigest()[:16]
+    numba.config.CACHE_DIR = str(folder)
+    _prune_caches(folder)
+
+
+def _prune_caches(current, keep=KEEP_CACHES):
+    """Mark ``current`` as just used and delete all but the ``keep`` newest sibling caches."""
+    try:
+        current.mkdir(parents=True, exist_ok=True)
+        os.utime(current)
+        folders = sorted((d for d in current.parent.iterdir() if d.is_dir()),
+                         key=lambda d: d.stat().st_mtime, reverse=True)
+    except OSError:  # a read-only or vanished cache location: nothing to prune
+        return
+    for d in folders[keep:]:
+        shutil.rmtree(d, ignore_errors=True)
 
 
 _configure_numba_cache()

@@ -18,6 +18,7 @@ import types
 
 import numba
 import numpy as np
+from numba.core.registry import CPUDispatcher as Dispatcher
 
 from shipland.control.cascade import builtin_control
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind
@@ -26,13 +27,46 @@ from shipland.models.relative import relative_state
 from shipland.models.rotations import R_r, R_t, matvec
 from shipland.models.ship import ship_accelerations, ship_rhs
 from shipland.sim.layout import (
-    C_DIAG_END, C_ETA_D, C_PHASE, C_PI, C_SAT, C_T_SWITCH, C_TAU_G, L_DIAG, L_PHASE, L_REL, L_T,
-    L_TRUE_D, L_U, L_W, L_X, MISSION_APPROACH, N_X, N_Y, S_INFO, S_PEAK_TAU_X,
-    S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END, S_T_SWITCH, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X,
-    S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED, STATUS_LEFT_ENVELOPE, STATUS_RUNNING,
-    STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL, INFO_DISTANCE,
+    C_DIAG_END,
+    C_ETA_D,
+    C_PHASE,
+    C_PI,
+    C_SAT,
+    C_T_SWITCH,
+    C_TAU_G,
+    INFO_DISTANCE,
+    L_DIAG,
+    L_PHASE,
+    L_REL,
+    L_T,
+    L_TRUE_D,
+    L_U,
+    L_W,
+    L_X,
+    MISSION_APPROACH,
+    N_X,
+    N_Y,
+    S_INFO,
+    S_PEAK_TAU_X,
+    S_PEAK_TM,
+    S_SAT_TIME,
+    S_STATUS,
+    S_T_END,
+    S_T_SWITCH,
+    S_TD_PHI,
+    S_TD_T,
+    S_TD_VZ,
+    S_TD_X,
+    S_TD_Y,
+    STATUS_COMPLETED,
+    STATUS_DIVERGED,
+    STATUS_LEFT_ENVELOPE,
+    STATUS_RUNNING,
+    STATUS_TIMEOUT,
+    STATUS_TOUCHDOWN,
+    Y_ACC,
+    Y_REL,
 )
-
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -56,6 +90,28 @@ def specialise(pyfunc, **bind):
     g = dict(pyfunc.__globals__)
     g.update(bind)
     return types.FunctionType(pyfunc.__code__, g, pyfunc.__name__, pyfunc.__defaults__)
+
+
+def python_reference(func, _memo=None):
+    """The pure-Python twin of a compiled function: the same source with every compiled
+    callee replaced, recursively, by its own Python function.
+
+    For stepping through a kernel with a debugger and for the benchmark's numpy reference
+    (``simulate(..., backend="python")``); in-process, unlike ``NUMBA_DISABLE_JIT``.
+    """
+    memo = {} if _memo is None else _memo
+    py = getattr(func, "py_func", func)
+    if py not in memo:
+        g = dict(py.__globals__)
+        memo[py] = types.FunctionType(py.__code__, g, py.__name__, py.__defaults__, py.__closure__)
+        codes = [py.__code__]
+        while codes:
+            code = codes.pop()
+            codes += [k for k in code.co_consts if isinstance(k, types.CodeType)]
+            for name in code.co_names:
+                if isinstance(g.get(name), Dispatcher):
+                    g[name] = python_reference(g[name], memo)
+    return memo[py]
 
 
 def _rk4_step(t, x, u, w, p, h, out, work):

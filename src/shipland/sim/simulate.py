@@ -6,8 +6,8 @@ independent streams for waves, turbulence, sensor noise, dispersion and ship
 disturbances. So run i is identical whatever the batch size, chunking or workers.
 """
 
-from concurrent.futures import ThreadPoolExecutor
 import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -15,7 +15,7 @@ from shipland.disturbances.turbulence import turbulence_realization
 from shipland.experiments.scenario import from_dict, pack_params, to_state
 from shipland.experiments.schema import to_dict
 from shipland.sim import layout as L
-from shipland.sim.engine import batch_kernel
+from shipland.sim.engine import batch_kernel, python_reference
 from shipland.sim.result import SimResult
 
 STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = range(5)
@@ -78,7 +78,7 @@ def default_threads():
 
 
 def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, log=True,
-             threads=None):
+             threads=None, backend="compiled"):
     """Simulate runs of a scenario and return a :class:`SimResult`.
 
     Parameters
@@ -91,7 +91,12 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
         numba-compiled ``control_step(t, c, y, p, u, h)`` (docs/controllers.md).
     log : record time series at ``sim.log_rate_hz`` (False: summaries only, faster).
     threads : worker threads (default: all cores); results do not depend on it.
+    backend : "compiled" (numba) or "python": the same kernel source interpreted, about
+        ~1000x slower, for stepping through it with a debugger (``pdb``) and as the
+        benchmark's numpy reference.
     """
+    if backend not in ("compiled", "python"):
+        raise ValueError(f"backend must be 'compiled' or 'python', not {backend!r}")
     # A Scenario from load_scenario is valid; one edited with dataclasses.replace may not
     # be: validate again (a few ms) so the kernels never see an invalid configuration.
     sc = from_dict(to_dict(scenario))
@@ -112,6 +117,8 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     n_logged = np.zeros(N, dtype=np.int64)
 
     kernel = batch_kernel(controller)
+    if backend == "python":
+        kernel = python_reference(kernel)
 
     def work(lo, hi):
         args = (0.0, X0[lo:hi], C[lo:hi], P[lo:hi], turb[lo:hi], noise[lo:hi], n_steps, h,

@@ -1,0 +1,63 @@
+"""The compiled kernels and their pure-Python twin (``backend="python"``) are one source.
+
+``python_reference`` rebinds every compiled callee to its Python function, so the
+interpreted run executes exactly the code numba compiles. The two agree to rounding
+(numpy's and the C library's sin/exp differ in the last bit), which fails if compiled
+semantics ever diverge from Python's (fastmath, integer wrap-around, a stale cache).
+"""
+
+import numpy as np
+import pytest
+from numba.core.registry import CPUDispatcher
+
+from shipland.experiments.scenario import load_scenario
+from shipland.sim.engine import python_reference, run_batch
+from shipland.sim.simulate import simulate
+
+
+@pytest.mark.parametrize("name", ["rpc", "paper-rpc", "mc-d1", "hover-open-loop"])
+def test_compiled_and_python_backends_agree(name):
+    sc = load_scenario(name, ["sim.duration=0.05", "sim.log_rate_hz=1000"])
+    a = simulate(sc, threads=1)
+    b = simulate(sc, threads=1, backend="python")
+    assert a.n_logged[0] == b.n_logged[0] > 10
+    np.testing.assert_array_equal(np.isnan(a.logs), np.isnan(b.logs))
+    scale = np.maximum(1.0, np.abs(a.logs))
+    np.testing.assert_array_less(np.nan_to_num(np.abs(a.logs - b.logs) / scale), 1e-10)
+    assert a.summaries[0, 0] == b.summaries[0, 0]  # same status
+
+
+def test_python_reference_reaches_no_compiled_code():
+    seen, stack = set(), [python_reference(run_batch)]
+    while stack:
+        f = stack.pop()
+        if id(f) in seen:
+            continue
+        seen.add(id(f))
+        for name in f.__code__.co_names:
+            v = f.__globals__.get(name)
+            assert not isinstance(v, CPUDispatcher), f"{f.__name__} still calls compiled {name}"
+            if callable(v) and hasattr(v, "__code__") and v.__module__.startswith("shipland"):
+                stack.append(v)
+    assert len(seen) > 20  # the walk really went through the models and controllers
+
+
+def test_unknown_backend_is_refused():
+    with pytest.raises(ValueError, match="backend"):
+        simulate(load_scenario("rpc", ["sim.duration=0.01"]), backend="cuda")
+
+
+def test_python_backend_runs_a_user_controller_uncompiled():
+    import numba
+
+    samples = []
+
+    @numba.njit(nogil=True)
+    def hover_step(t, c, y, p, u, h):
+        samples.append(t)  # plain Python (numba cannot compile this): proves nothing compiled
+        u[0] = p.m * p.g
+        u[1] = u[2] = u[3] = 0.0
+
+    sc = load_scenario("rpc", ["sim.duration=0.02", "sim.control_rate_hz=500"])
+    simulate(sc, controller=hover_step, backend="python")
+    assert np.allclose(samples, np.arange(11) * 0.002)
