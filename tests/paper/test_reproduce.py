@@ -26,7 +26,9 @@ def test_every_listed_file_exists_and_figures_are_not_blank(out):
         if p.suffix == ".png":
             assert nonblank(p) > 10.0, f"{p.name} looks blank"
         else:
-            assert p.read_bytes()[:5] == b"%PDF-"
+            pdf = p.read_bytes()
+            assert pdf[:5] == b"%PDF-"
+            assert b"/Subtype /Image" not in pdf, f"{p.name} is a raster image, not a vector figure"
     for name in ("table3.csv", "bounds.json", "claims.json", "claims.md"):
         assert (out / name).is_file()
     rows = list(csv.DictReader(open(out / "table3.csv")))

@@ -52,16 +52,6 @@ def _single(name, out):
     return r
 
 
-def _copy_figure(src_png, dst_stem):
-    """Re-save a PNG produced by a sub-study under the reproduce naming (PNG + PDF)."""
-    from PIL import Image
-
-    dst_stem.parent.mkdir(parents=True, exist_ok=True)
-    if Path(src_png).resolve() != dst_stem.with_suffix(".png").resolve():
-        shutil.copyfile(src_png, dst_stem.with_suffix(".png"))
-    Image.open(src_png).convert("RGB").save(dst_stem.with_suffix(".pdf"))
-
-
 def reproduce(out_dir="reproduce", quick=False, progress=True):
     """Regenerate the paper's figures, Table 3, bounds and claims into ``out_dir``."""
     from shipland.control.bounds import scenario_bounds
@@ -69,7 +59,7 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
     from shipland.experiments.montecarlo import (FIG14_CONVENTION, PAPER_RAC_LAW, read_landings,
                                                  run_montecarlo)
     from shipland.plotting import figures as F
-    from shipland.plotting.compare import plot_errors
+    from shipland.plotting.compare import plot_errors, plot_initial_conditions
     from shipland.plotting.montecarlo import plot_landing_points
     from shipland.sim.io import write_json
 
@@ -96,7 +86,7 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
                               ic_duration=30.0 if not quick else 25.0)
             for law, key in (("fixed-time", "fig05"), ("finite-time", "fig08"), ("adaptive-smc", "fig09")):
                 plot_errors(c.results[law], out / FIGS[key], title=FIGURE_TITLES[law], formats=VECTOR)
-            _copy_figure(out / "compare_robust" / "fig10_11_initial_conditions.png", out / FIGS["fig10_11"])
+            plot_initial_conditions(c.initial_conditions, c.ic_results, out / FIGS["fig10_11"], formats=VECTOR)
         elif step == "rac":
             r = _single("rac", out)
             F.fig_wind(r, out / FIGS["fig12a"], title="Fig. 12: wind condition 1 (RAC)")
@@ -116,9 +106,8 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
                     run_montecarlo(load_scenario(name, list(sets[conv])), n_mc, 0, d, progress=False)
                     conditions[label] = read_landings(d / "landings.csv")
                 stem = FIGS["fig14"] + ("" if conv == "literal" else "_fig14_convention")
-                p = plot_landing_points(conditions, out / (stem + ".png"),
-                                        title=f"Fig. 14: touchdown points (D1, D2, D3), {conv} turbulence")
-                _copy_figure(p, out / stem)
+                plot_landing_points(conditions, out / stem, formats=VECTOR,
+                                    title=f"Fig. 14: touchdown points (D1, D2, D3), {conv} turbulence")
         elif step == "bounds":
             write_json(out / "bounds.json", {name: scenario_bounds(load_scenario(name),
                                                                    ("corrected", "printed"))

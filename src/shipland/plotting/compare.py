@@ -33,9 +33,10 @@ def plot_errors(result, path, run=0, title=None, formats=("png",)):
     return save(fig, path, formats=formats)[0]
 
 
-def plot_initial_conditions(rows, results, path):
+def plot_initial_conditions(rows, results, path, formats=("png",)):
     """Figs. 10-11: |xi - xi_d| from each initial distance, one panel per controller, and
     the 2 % settling time versus the initial distance (rows of the initial-condition study).
+    Writes ``path`` in each of ``formats``; returns the first file.
     """
     names = list(dict.fromkeys(r["controller"] for r in rows))
     n = len(names) + 1
@@ -64,4 +65,4 @@ def plot_initial_conditions(rows, results, path):
     ax.set_ylabel("settling time [s]")
     ax.set_title("position settling time versus initial distance")
     ax.legend(ncol=2, fontsize=7)
-    return save(fig, path, formats=("png",))[0]
+    return save(fig, path, formats=formats)[0]

@@ -20,14 +20,15 @@ def _touchdowns(rows):
     return [p[0] for p in pts], [p[1] for p in pts]
 
 
-def plot_landing_points(conditions, path, title=None, circles=CIRCLES):
+def plot_landing_points(conditions, path, title=None, circles=CIRCLES, formats=("png",)):
     """Touchdown points in the horizontal x-y plane around the deck target.
 
     One marker style per condition.
 
     conditions : {label: rows}; rows are dicts with ``status``, ``x``, ``y`` [m] (relative
         touchdown position xi_1 - xi_2 of Eq. 7, horizontal components), e.g. ``montecarlo.read_landings(dir)``.
-    path : output image (PNG), written atomically.
+    path : output image, written atomically in each of ``formats`` (suffix replaced);
+        returns the first file.
     circles : (radius [m], colour, label) circles centred on the deck target.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -62,7 +63,12 @@ def plot_landing_points(conditions, path, title=None, circles=CIRCLES):
     if title:
         ax.set_title(title, fontsize=10)
     fig.tight_layout()
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110, metadata={"Software": None})
-    return path
+    written = []
+    for fmt in formats:
+        out = Path(path).with_suffix("." + fmt)
+        with atomic_path(out) as tmp:
+            # no creation dates or software tags, so reruns write identical files
+            meta = {"Software": None} if fmt == "png" else {"Creator": None, "Producer": None, "CreationDate": None}
+            fig.savefig(tmp, format=fmt, dpi=110, metadata=meta)
+        written.append(out)
+    return written[0]
