@@ -29,9 +29,9 @@ def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h, 
         kap = z1[i] - meas[i]  # kappa = z1 - measured rate
         n2 += kap * kap
     if n2 > 0.0:
-        ln = 0.5 * math.log(n2)  # log ||kappa||
-        g1 = lambda_a * math.exp(-0.5 * ln) + lambda_b * math.exp((p_d - 1.0) * ln)
-        g2 = lambda_c * math.exp(-ln)
+        nk = math.sqrt(n2)  # ||kappa||; the 1/2 and 1 powers are square roots, not exp/log
+        g1 = lambda_a / math.sqrt(nk) + lambda_b * math.pow(nk, p_d - 1.0)
+        g2 = lambda_c / nk
     else:
         g1 = 0.0
         g2 = 0.0
@@ -52,9 +52,9 @@ def ftdo_scalar_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
         z1_dot = z2 + known
         z2_dot = 0.0
     else:
-        lk = math.log(abs(kap))
+        ak = abs(kap)
         # lambda_7 sig(kap, 1/2) + lambda_8 sig(kap, p_d) = kap (lambda_7 |kap|^-1/2 + lambda_8 |kap|^(p_d-1))
-        g1 = lambda_a * math.exp(-0.5 * lk) + lambda_b * math.exp((p_d - 1.0) * lk)
+        g1 = lambda_a / math.sqrt(ak) + lambda_b * math.pow(ak, p_d - 1.0)
         z1_dot = -g1 * kap + z2 + known  # Eq. (31), varsigma_5_dot
         z2_dot = -math.copysign(lambda_c, kap)  # Eq. (31), varsigma_6_dot = -lambda_9 sign(kappa_z)
     return z1 + h * z1_dot, z2 + h * z2_dot
