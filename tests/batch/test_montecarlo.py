@@ -123,6 +123,21 @@ def test_dask_local_cluster_is_identical(sc, tmp_path):
     assert final_files(tmp_path / "dask") == final_files(ref)
 
 
+@pytest.mark.slow
+def test_existing_dask_scheduler_by_address_is_identical(sc, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    ref = tmp_path / "threads"
+    run_montecarlo(sc, 8, 11, ref, chunk=8, threads=1, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tcp://")
+        s = run_montecarlo(sc, 8, 11, tmp_path / "tcp", chunk=3, scheduler=address, progress=False)
+        assert len(cluster.scheduler.workers) == 2  # the study did not shut the cluster down
+    assert s["timing"]["scheduler"] == address
+    assert final_files(tmp_path / "tcp") == final_files(ref)
+
+
 def test_resume_after_sigkill(reference, tmp_path):
     d, ref = tmp_path / "killed", tmp_path / "uninterrupted"
     args = ["montecarlo", "mc-d1", "--runs", "300", "--seed", "5", "--chunk", "10", "--quiet",
