@@ -61,3 +61,21 @@ def test_python_backend_runs_a_user_controller_uncompiled():
     sc = load_scenario("rpc", ["sim.duration=0.02", "sim.control_rate_hz=500"])
     simulate(sc, controller=hover_step, backend="python")
     assert np.allclose(samples, np.arange(11) * 0.002)
+
+
+def test_python_reference_follows_closures():
+    """make_rk4 closes over its compiled core: the twin must be Python all the way down."""
+    import numba
+
+    from shipland.sim.engine import make_rk4
+
+    @numba.njit
+    def f(t, x, u, w, p, out):
+        out[0] = -x[0]
+
+    step = python_reference(make_rk4(f))
+    core = step.__closure__[0].cell_contents
+    assert not isinstance(core, CPUDispatcher)
+    x, out = np.array([1.0]), np.zeros(1)
+    step(0.0, x, None, None, None, 0.1, out)
+    assert out[0] == pytest.approx(np.exp(-0.1), abs=1e-6)  # RK4, one step of x' = -x

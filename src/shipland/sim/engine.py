@@ -103,7 +103,11 @@ def python_reference(func, _memo=None):
     py = getattr(func, "py_func", func)
     if py not in memo:
         g = dict(py.__globals__)
-        memo[py] = types.FunctionType(py.__code__, g, py.__name__, py.__defaults__, py.__closure__)
+        cells = tuple(types.CellType() for _ in py.__closure__ or ())
+        memo[py] = types.FunctionType(py.__code__, g, py.__name__, py.__defaults__, cells or None)
+        for new, old in zip(cells, py.__closure__ or ()):  # closures (make_rk4) too
+            v = old.cell_contents
+            new.cell_contents = python_reference(v, memo) if isinstance(v, Dispatcher) else v
         codes = [py.__code__]
         while codes:
             code = codes.pop()
