@@ -17,8 +17,9 @@ Keys:
   one step needs (``libm_floor.py``); ``libm_ns_per_call``: their cost as independent C
   math-library calls; ``libm_floor_run_s`` = calls x cost x steps, the lower bound of a
   20 s run for any scalar code calling the C math library; ``floor_over_single`` is
-  libm_floor_run_s / single_run_s (1.0 would be at the floor); ``mc_limit_runs_per_s`` =
-  cores / libm_floor_run_s.
+  libm_floor_run_s / single_run_s (1.0 would be at the floor; medians of interleaved
+  measurements; ``floor_over_single_best`` from the fastest of each); ``mc_limit_runs_per_s``
+  = cores / libm_floor_run_s.
 Speed is never asserted in the test suite; docs/performance.md records these figures.
 """
 
@@ -68,13 +69,18 @@ def main():
 
     sc = load_scenario(SCENARIO, SETS)
     simulate(sc, log=False, threads=1)  # compile / load the cache
+    calls = math_calls_per_step(load_scenario(SCENARIO, ["sim.duration=0.05" if args.quick else "sim.duration=0.3"]))
+    n_calls = sum(calls.values())
     reps = 3 if args.quick else 7
-    times = []
-    for _ in range(reps):
+    times, ns_calls = [], []
+    for _ in range(reps):  # interleaved, so the floor and the run see the same machine state
         t = time.perf_counter()
         simulate(sc, log=False, threads=1)
         times.append(time.perf_counter() - t)
+        ns_calls.append(libm_ns_per_call(calls))
     single = statistics.median(times)
+    ns_call = statistics.median(ns_calls)
+    floor = n_calls * ns_call * 1e-9 * sc.n_steps
 
     n = 20 if args.quick else args.runs
     t = time.perf_counter()
@@ -92,10 +98,6 @@ def main():
         load_w, run_w = child(CHILD.format(name=SCENARIO, sets=["sim.duration=0.01"]),
                               {"NUMBA_CACHE_DIR": d})
     numpy_per_sim_s = ref / ref_duration
-    calls = math_calls_per_step(load_scenario(SCENARIO, ["sim.duration=0.05" if args.quick else "sim.duration=0.3"]))
-    n_calls = sum(calls.values())
-    ns_call = libm_ns_per_call(calls)
-    floor = n_calls * ns_call * 1e-9 * sc.n_steps
     out = {
         "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
         "cores": default_threads(),
@@ -112,6 +114,7 @@ def main():
         "libm_ns_per_call": ns_call,
         "libm_floor_run_s": floor,
         "floor_over_single": floor / single,
+        "floor_over_single_best": min(ns_calls) * n_calls * 1e-9 * sc.n_steps / min(times),
         "mc_limit_runs_per_s": default_threads() / floor,
     }
     print(json.dumps(out, indent=2))
