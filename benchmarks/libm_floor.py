@@ -4,8 +4,10 @@ values (sin, cos, exp, log, ...) a step needs, and what they cost on this machin
 ``math_calls_per_step`` runs the kernel's pure-Python twin (``python_reference``) with
 ``np`` and ``math`` replaced by counting proxies and counts each distinct
 (function, argument) once, i.e. assuming perfect sharing of repeated evaluations (the
-compiled code shares most, not all). ``libm_ns_per_call`` times the same mix of
-functions as independent calls in a compiled loop. Their product is a lower bound on the
+compiled code shares most, not all). Python's ``**`` operator is not seen (the NTSM path
+of the benchmark does not use it; ``powers.sig`` of the other laws does).
+``libm_ns_per_call`` times the same mix of functions as independent calls in a compiled
+loop. Their product is a lower bound on the
 step time of any scalar implementation that calls the C math library.
 """
 
@@ -67,7 +69,7 @@ def math_calls_per_step(scenario):
 
 
 @numba.njit(error_model="numpy")
-def _mix(x, n_sin, n_cos, n_exp, n_log, out):
+def _mix(x, n_sin, n_cos, n_exp, n_log, n_pow, out):
     for i in range(x.shape[0]):
         a = x[i]
         s = 0.0
@@ -79,19 +81,25 @@ def _mix(x, n_sin, n_cos, n_exp, n_log, out):
             s += math.exp(a - j)
         for j in range(n_log):
             s += math.log(a + j)
+        for j in range(n_pow):
+            s += math.pow(a + j, 0.37)
         out[i] = s
 
 
 def libm_ns_per_call(calls):
-    """Mean cost [ns] of one call of the C math library for the mix ``calls`` (per step)."""
-    n = {k: round(calls.get(k, 0.0)) for k in ("sin", "cos", "exp", "log")}
+    """Mean cost [ns] of one call of the C math library for the mix ``calls`` (per step).
+
+    sin, cos, exp, log and pow are timed in their proportions; the rare others (arcsin,
+    arctan: 2 of ~118 per step) are priced at that mean.
+    """
+    n = {k: round(calls.get(k, 0.0)) for k in ("sin", "cos", "exp", "log", "pow")}
     total = sum(n.values())
     x = np.random.default_rng(0).uniform(0.5, 3.0, 20000)
     out = np.empty_like(x)
-    _mix(x[:10], n["sin"], n["cos"], n["exp"], n["log"], out)
+    _mix(x[:10], n["sin"], n["cos"], n["exp"], n["log"], n["pow"], out)
     best = math.inf
     for _ in range(5):
         t = time.perf_counter()
-        _mix(x, n["sin"], n["cos"], n["exp"], n["log"], out)
+        _mix(x, n["sin"], n["cos"], n["exp"], n["log"], n["pow"], out)
         best = min(best, time.perf_counter() - t)
     return best / (x.shape[0] * total) * 1e9

@@ -43,7 +43,10 @@ def _configure_numba_cache():
 
 
 def _prune_caches(current, keep=KEEP_CACHES):
-    """Mark ``current`` as just used and delete all but the ``keep`` newest sibling caches."""
+    """Mark ``current`` as just used and delete all but the ``keep`` newest sibling caches.
+
+    A process of an older version whose folder goes meanwhile just compiles again.
+    """
     try:
         current.mkdir(parents=True, exist_ok=True)
         os.utime(current)

@@ -6,12 +6,14 @@ interpreted run executes exactly the code numba compiles. The two agree to round
 semantics ever diverge from Python's (fastmath, integer wrap-around, a stale cache).
 """
 
+import types
+
 import numpy as np
 import pytest
 from numba.core.registry import CPUDispatcher
 
 from shipland.experiments.scenario import load_scenario
-from shipland.sim.engine import python_reference, run_batch
+from shipland.sim.engine import batch_kernel, python_reference, run_batch
 from shipland.sim.simulate import simulate
 
 
@@ -21,25 +23,49 @@ def test_compiled_and_python_backends_agree(name):
     a = simulate(sc, threads=1)
     b = simulate(sc, threads=1, backend="python")
     assert a.n_logged[0] == b.n_logged[0] > 10
-    np.testing.assert_array_equal(np.isnan(a.logs), np.isnan(b.logs))
-    scale = np.maximum(1.0, np.abs(a.logs))
-    np.testing.assert_array_less(np.nan_to_num(np.abs(a.logs - b.logs) / scale), 1e-10)
-    assert a.summaries[0, 0] == b.summaries[0, 0]  # same status
+    np.testing.assert_allclose(b.logs, a.logs, rtol=1e-10, atol=1e-10, equal_nan=True)
+    np.testing.assert_allclose(b.summaries, a.summaries, rtol=1e-10, atol=1e-10, equal_nan=True)
 
 
-def test_python_reference_reaches_no_compiled_code():
-    seen, stack = set(), [python_reference(run_batch)]
+def _reachable(f):
+    """Every function the twin ``f`` can call: globals, closure cells, defaults."""
+    seen, stack = {}, [f]
     while stack:
         f = stack.pop()
         if id(f) in seen:
             continue
-        seen.add(id(f))
-        for name in f.__code__.co_names:
-            v = f.__globals__.get(name)
-            assert not isinstance(v, CPUDispatcher), f"{f.__name__} still calls compiled {name}"
-            if callable(v) and hasattr(v, "__code__") and v.__module__.startswith("shipland"):
+        seen[id(f)] = f
+        refs = [f.__globals__.get(n) for n in f.__code__.co_names]
+        refs += [c.cell_contents for c in f.__closure__ or ()]
+        refs += list(f.__defaults__ or ()) + list((f.__kwdefaults__ or {}).values())
+        for v in refs:
+            assert not isinstance(v, CPUDispatcher), f"{f.__name__} still calls compiled {v}"
+            if isinstance(v, types.FunctionType) and v.__module__ != "math":
                 stack.append(v)
-    assert len(seen) > 20  # the walk really went through the models and controllers
+    return list(seen.values())
+
+
+def test_python_reference_reaches_no_compiled_code():
+    funcs = _reachable(python_reference(run_batch))
+    assert len(funcs) > 20  # the walk really went through the models and controllers
+    assert {"helicopter_rhs", "ntsm_fixed_time", "ftdo_vector_step"} <= {f.__name__ for f in funcs}
+
+
+def test_python_reference_of_a_user_kernel_reaches_no_compiled_code():
+    import numba
+
+    from shipland.control.powers import sig
+
+    @numba.njit
+    def helper(x):
+        return sig(x, 0.5)
+
+    @numba.njit
+    def user_step(t, c, y, p, u, h, law=helper):  # a compiled default argument, too
+        u[0] = law(1.0) * p.m * p.g
+
+    funcs = _reachable(python_reference(batch_kernel(user_step)))
+    assert {"user_step", "helper", "sig", "measure"} <= {f.__name__ for f in funcs}
 
 
 def test_unknown_backend_is_refused():

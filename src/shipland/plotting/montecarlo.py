@@ -5,7 +5,6 @@ safe in threads and without a display.
 """
 
 import math
-from pathlib import Path
 
 MARKERS = ("o", "^", "s", "D", "v", "P", "X", "*")
 COLORS = ("tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:olive", "tab:cyan",
@@ -35,7 +34,7 @@ def plot_landing_points(conditions, path, title=None, circles=CIRCLES, formats=(
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle
 
-    from shipland.sim.io import atomic_path
+    from shipland.plotting.style import save
 
     fig = Figure(figsize=(6.0, 6.0))
     FigureCanvasAgg(fig)
@@ -62,13 +61,4 @@ def plot_landing_points(conditions, path, title=None, circles=CIRCLES, formats=(
     ax.legend(loc="best", fontsize=8, framealpha=0.9)
     if title:
         ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    written = []
-    for fmt in formats:
-        out = Path(path).with_suffix("." + fmt)
-        with atomic_path(out) as tmp:
-            # no creation dates or software tags, so reruns write identical files
-            meta = {"Software": None} if fmt == "png" else {"Creator": None, "Producer": None, "CreationDate": None}
-            fig.savefig(tmp, format=fmt, dpi=110, metadata=meta)
-        written.append(out)
-    return written[0]
+    return save(fig, path, formats=formats, dpi=110)[0]

@@ -29,9 +29,18 @@ def figure(nrows=1, ncols=1, width=7.0, height=None, **kw):
     return plt.subplots(nrows, ncols, figsize=(width, height), squeeze=False, **kw)
 
 
-def save(fig, path, formats=("png", "pdf")):
-    """Write ``path`` with each suffix in ``formats`` (``path`` may carry any suffix)."""
-    import matplotlib.pyplot as plt
+#: metadata that would make two renderings of the same figure differ (dates, versions)
+NO_STAMPS = {"png": {"Software": None},
+             "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+             "svg": {"Creator": None, "Date": None}}
+
+
+def save(fig, path, formats=("png", "pdf"), dpi=None):
+    """Write ``path`` with each suffix in ``formats`` (``path`` may carry any suffix),
+    atomically and without date or software stamps, so a rerun writes identical PNG and PDF
+    files.
+    Returns the paths written. Closes a pyplot figure; a bare ``Figure`` needs no pyplot."""
+    from shipland.sim.io import atomic_path
 
     stem = Path(path).with_suffix("")
     stem.parent.mkdir(parents=True, exist_ok=True)
@@ -39,7 +48,11 @@ def save(fig, path, formats=("png", "pdf")):
     out = []
     for fmt in formats:
         p = stem.with_suffix("." + fmt)
-        fig.savefig(p)
+        with atomic_path(p) as tmp:
+            fig.savefig(tmp, format=fmt, metadata=NO_STAMPS.get(fmt), **({"dpi": dpi} if dpi else {}))
         out.append(p)
-    plt.close(fig)
+    if fig.canvas.manager is not None:  # made by pyplot (``figure`` above)
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
     return out

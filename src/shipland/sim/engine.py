@@ -62,26 +62,40 @@ def python_reference(func, _memo=None):
     """The pure-Python twin of a compiled function: the same source with every compiled
     callee replaced, recursively, by its own Python function.
 
-    For stepping through a kernel with a debugger and for the benchmark's numpy reference
-    (``simulate(..., backend="python")``); in-process, unlike ``NUMBA_DISABLE_JIT``.
+    Callees are found as global names, closure cells and default arguments (a dispatcher
+    reached as a module attribute, ``module.f(...)``, or inside a container stays
+    compiled). For stepping through a kernel with a debugger and for the benchmark's numpy
+    reference (``simulate(..., backend="python")``); in-process, unlike
+    ``NUMBA_DISABLE_JIT``.
     """
     memo = {} if _memo is None else _memo
     py = getattr(func, "py_func", func)
-    if py not in memo:
-        g = dict(py.__globals__)
-        cells = tuple(types.CellType() for _ in py.__closure__ or ())
-        memo[py] = types.FunctionType(py.__code__, g, py.__name__, py.__defaults__, cells or None)
-        for new, old in zip(cells, py.__closure__ or ()):  # closures (make_rk4) too
-            v = old.cell_contents
-            new.cell_contents = python_reference(v, memo) if isinstance(v, Dispatcher) else v
-        codes = [py.__code__]
-        while codes:
-            code = codes.pop()
-            codes += [k for k in code.co_consts if isinstance(k, types.CodeType)]
-            for name in code.co_names:
-                if isinstance(g.get(name), Dispatcher):
-                    g[name] = python_reference(g[name], memo)
-    return memo[py]
+    if py in memo:
+        return memo[py]
+
+    def twin(v):
+        return python_reference(v, memo) if isinstance(v, Dispatcher) else v
+
+    g = dict(py.__globals__)
+    cells = tuple(types.CellType() for _ in py.__closure__ or ())
+    new = types.FunctionType(py.__code__, g, py.__name__, None, cells or None)
+    memo[py] = new  # before recursing: callees may refer back to it
+    for cell, old in zip(cells, py.__closure__ or ()):
+        try:
+            cell.cell_contents = twin(old.cell_contents)
+        except ValueError:  # an empty cell stays empty
+            pass
+    new.__defaults__ = tuple(twin(v) for v in py.__defaults__) if py.__defaults__ else None
+    new.__kwdefaults__ = ({k: twin(v) for k, v in py.__kwdefaults__.items()}
+                          if py.__kwdefaults__ else None)
+    codes = [py.__code__]
+    while codes:
+        code = codes.pop()
+        codes += [k for k in code.co_consts if isinstance(k, types.CodeType)]
+        for name in code.co_names:
+            if isinstance(g.get(name), Dispatcher):
+                g[name] = twin(g[name])
+    return new
 
 
 def _rk4_step(t, x, u, w, p, h, out, work):

@@ -91,9 +91,10 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
         numba-compiled ``control_step(t, c, y, p, u, h)`` (docs/controllers.md).
     log : record time series at ``sim.log_rate_hz`` (False: summaries only, faster).
     threads : worker threads (default: all cores); results do not depend on it.
-    backend : "compiled" (numba) or "python": the same kernel source interpreted, about
-        ~1000x slower, for stepping through it with a debugger (``pdb``) and as the
-        benchmark's numpy reference.
+    backend : "compiled" (numba) or "python": the same kernel source interpreted (about
+        1000x slower, always in one thread), for stepping through it with a debugger
+        (``pdb``) and as the benchmark's numpy reference. Where the compiled kernel turns
+        an overflow or log(0) into inf/NaN (a ``diverged`` run), Python's ``math`` raises.
     """
     if backend not in ("compiled", "python"):
         raise ValueError(f"backend must be 'compiled' or 'python', not {backend!r}")
@@ -125,7 +126,7 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
                 sc.ctrl_every, log_every, logs[lo:hi], summaries[lo:hi], n_logged[lo:hi])
         kernel(*args)
 
-    k = min(N, threads or default_threads())
+    k = 1 if backend == "python" else min(N, threads or default_threads())  # GIL: no gain
     if k <= 1:
         work(0, N)
     else:
