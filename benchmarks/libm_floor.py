@@ -14,7 +14,6 @@ step time of any scalar implementation that calls the C math library.
 import collections
 import math
 import time
-import types
 
 import numba
 import numpy as np
@@ -46,19 +45,12 @@ def math_calls_per_step(scenario):
     import shipland.sim.simulate as S
     from shipland.sim.engine import batch_kernel, python_reference
 
-    counts, seen = collections.Counter(), set()
-    ref = python_reference(batch_kernel(None))
-    done, stack = set(), [ref]
-    while stack:  # swap np/math for counting proxies in every function the kernel reaches
-        f = stack.pop()
-        if id(f) in done:
-            continue
-        done.add(id(f))
-        g = f.__globals__
+    counts, seen, twins = collections.Counter(), set(), {}
+    ref = python_reference(batch_kernel(None), twins)
+    for f in twins.values():  # counting np/math in each twin's own copy of the globals
         for mod in ("np", "math"):
-            if mod in g and not isinstance(g[mod], _Counting):
-                g[mod] = _Counting(g[mod], counts, seen)
-        stack += [g[n] for n in f.__code__.co_names if isinstance(g.get(n), types.FunctionType)]
+            if mod in f.__globals__:
+                f.__globals__[mod] = _Counting(f.__globals__[mod], counts, seen)
     original = S.python_reference
     S.python_reference = lambda kernel: ref
     try:

@@ -58,7 +58,7 @@ def specialise(pyfunc, **bind):
     return types.FunctionType(pyfunc.__code__, g, pyfunc.__name__, pyfunc.__defaults__)
 
 
-def python_reference(func, _memo=None):
+def python_reference(func, memo=None):
     """The pure-Python twin of a compiled function: the same source with every compiled
     callee replaced, recursively, by its own Python function.
 
@@ -66,9 +66,10 @@ def python_reference(func, _memo=None):
     reached as a module attribute, ``module.f(...)``, or inside a container stays
     compiled). For stepping through a kernel with a debugger and for the benchmark's numpy
     reference (``simulate(..., backend="python")``); in-process, unlike
-    ``NUMBA_DISABLE_JIT``.
+    ``NUMBA_DISABLE_JIT``. ``memo`` (optional dict) receives {Python function: twin} for
+    every function reached, each twin with its own copy of the globals.
     """
-    memo = {} if _memo is None else _memo
+    memo = {} if memo is None else memo
     py = getattr(func, "py_func", func)
     if py in memo:
         return memo[py]
