@@ -64,7 +64,7 @@ def _advance(t0, x, u, P, turb, h, n_sub, xn, w, ua, work, rel):
         for i in range(7):
             ua[i] = u[i]
         apply_faults(t, ua, w, p)
-        rk4_plant(t, x, ua, w, p, h, xn, work)
+        rk4_plant(t, x, ua, w, p, h, xn, work[0], work[1], work[2], work[3], work[4])
         status, info = state_event(xn, p)
         if status == L.STATUS_DIVERGED:
             relative_state(x, rel)  # keep the last finite state

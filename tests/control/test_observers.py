@@ -32,7 +32,9 @@ def _run_vector(off, T, la, lb, lc, pd, h):
         t = k * h
         u = -2.0 * x - 2.0 * v
         d = D0 + A * np.sin(W * t) * U_DIR
-        ftdo_vector_step(z1, z2, v, u, la, lb, lc, pd, h, z1, z2)  # in place (aliasing)
+        a, b = ftdo_vector_step(z1, z2, v, u, la, lb, lc, pd, h)
+        z1 = np.array(a)
+        z2 = np.array(b)
         x = x + h * v
         v = v + h * (u + d)
         err[k] = np.sqrt(np.sum((z2 - d) ** 2))
@@ -80,23 +82,21 @@ def test_vector_observer_is_norm_based_not_componentwise():
     """One step from kappa = (1, 0, 0) vs (1, 1, 0): the unit-vector term uses ||kappa||."""
     la, lb, lc, pd = GAINS
     z1 = np.array([1.0, 1.0, 0.0])
-    z1o, z2o = np.empty(3), np.empty(3)
-    ftdo_vector_step(z1, np.zeros(3), np.zeros(3), np.zeros(3), la, lb, lc, pd, 1.0, z1o, z2o)
+    z1o, z2o = ftdo_vector_step(z1, np.zeros(3), np.zeros(3), np.zeros(3), la, lb, lc, pd, 1.0)
     n = math.sqrt(2.0)
     assert np.allclose(z2o, -lc * z1 / n)
     assert np.allclose(z1o, z1 - (la / math.sqrt(n) + lb * n ** (pd - 1)) * z1)
     # kappa = 0: no correction at all (kappa/||kappa|| := 0)
-    ftdo_vector_step(np.ones(3), np.full(3, 0.3), np.ones(3), np.full(3, 0.2), la, lb, lc, pd,
-                     0.5, z1o, z2o)
+    z1o, z2o = ftdo_vector_step(np.ones(3), np.full(3, 0.3), np.ones(3), np.full(3, 0.2), la, lb,
+                                lc, pd, 0.5)
     assert np.allclose(z1o, 1.0 + 0.5 * 0.5) and np.allclose(z2o, 0.3)
 
 
 def test_scalar_observer_equals_vector_observer_in_one_dimension():
     la, lb, lc, pd = GAINS
     for kap in (-3.0, -0.01, 0.0, 0.2, 7.0):
-        z1o, z2o = np.empty(3), np.empty(3)
-        ftdo_vector_step(np.array([kap, 0, 0.0]), np.full(3, 0.4), np.zeros(3), np.full(3, 1.0),
-                         la, lb, lc, pd, H, z1o, z2o)
+        z1o, z2o = ftdo_vector_step(np.array([kap, 0, 0.0]), np.full(3, 0.4), np.zeros(3),
+                                    np.full(3, 1.0), la, lb, lc, pd, H)
         assert np.allclose(ftdo_scalar_step(kap, 0.4, 0.0, 1.0, la, lb, lc, pd, H),
                            (z1o[0], z2o[0]), rtol=1e-14)
 

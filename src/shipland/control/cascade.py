@@ -34,13 +34,19 @@ from shipland.sim.layout import (
 
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
 
+# The controller steps allocate no arrays, so they are compiled without numba's runtime
+# (NRT): otherwise every call reference-counts its array arguments (c, y, u) with atomic
+# instructions, ~20 per simulated step (docs/performance.md).
+STEP_JIT = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def axis_law(group, slot, e, v, F, d_hat, c, p, h):
-    """One channel of the sliding law selected by p.law; returns (Pi, s).
+
+@numba.njit(**STEP_JIT)
+def axis_law(group, e, v, F, d_hat, k_hat, p, h):
+    """One channel of the sliding law selected by p.law; returns (Pi, s, k_hat_new).
 
     ``group`` picks the gain set (RPC position 1/2, RPC attitude 3/4, RAC altitude 5/6,
-    RAC attitude 7/8); ``slot`` indexes the adaptive gain of the adaptive SMC in c.
+    RAC attitude 7/8); ``k_hat`` is the channel's adaptive gain (adaptive SMC only,
+    returned unchanged by the other laws).
     """
     if group == GROUP_POSITION:
         al_s, be_s, al_r, be_r = p.alpha_1, p.beta_1, p.alpha_2, p.beta_2
@@ -59,13 +65,39 @@ def axis_law(group, slot, e, v, F, d_hat, c, p, h):
         a, b, cc, r1, r2, varpi = p.ea_7, p.eb_7, p.ec_7, p.ea_8, p.eb_8, p.varpi_4
         k_al, k_be, c_lin = p.k_alpha_4, p.k_beta_4, p.asmc_c_4
     if p.law == LAW_FINITE_TIME:
-        return finite_time(e, v, F, d_hat, k_al, k_be, p.ft_gamma, p.ft_rho)
+        Pi, s = finite_time(e, v, F, d_hat, k_al, k_be, p.ft_gamma, p.ft_rho)
+        return Pi, s, k_hat
     if p.law == LAW_ASMC:
-        k_hat = c[C_KHAT + slot]
         Pi, s = adaptive_smc(e, v, F, d_hat * p.asmc_use_d_hat, c_lin, k_hat, p.asmc_phi)
-        c[C_KHAT + slot] = k_hat + h * adaptive_smc_k_dot(s, p.asmc_gamma_k)
-        return Pi, s
-    return ntsm_fixed_time(e, v, F, d_hat, al_s, be_s, al_r, be_r, a, b, cc, r1, r2, varpi)
+        return Pi, s, k_hat + h * adaptive_smc_k_dot(s, p.asmc_gamma_k)
+    Pi, s = ntsm_fixed_time(e, v, F, d_hat, al_s, be_s, al_r, be_r, a, b, cc, r1, r2, varpi)
+    return Pi, s, k_hat
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def vec3(a, i):
+    """(a[i], a[i+1], a[i+2]): a 3-vector of an array as a value (no view, no refcount)."""
+    return a[i], a[i + 1], a[i + 2]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def put3(a, i, v):
+    """a[i:i+3] = v."""
+    a[i] = v[0]
+    a[i + 1] = v[1]
+    a[i + 2] = v[2]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def law3(group, slot, e, v, F, d_hat, c, p, h):
+    """:func:`axis_law` on the three channels of a loop; stores s and k_hat in c, returns Pi."""
+    P0, c[C_S + slot], c[C_KHAT + slot] = axis_law(group, e[0], v[0], F[0], d_hat[0],
+                                                   c[C_KHAT + slot], p, h)
+    P1, c[C_S + slot + 1], c[C_KHAT + slot + 1] = axis_law(group, e[1], v[1], F[1], d_hat[1],
+                                                           c[C_KHAT + slot + 1], p, h)
+    P2, c[C_S + slot + 2], c[C_KHAT + slot + 2] = axis_law(group, e[2], v[2], F[2], d_hat[2],
+                                                           c[C_KHAT + slot + 2], p, h)
+    return P0, P1, P2
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -131,21 +163,19 @@ def apply_limits(u, p, h, c):
         c[C_SAT] += h
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**STEP_JIT)
 def rpc_step(t, c, y, p, u, h):
     """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
-    rel = y[Y_REL:Y_REL + 12]
-    a2 = ship_inertial_acceleration(y[12:24], y[Y_ACC:Y_ACC + 6])
-    eta1 = (y[6], y[7], y[8])
-    Om1 = (y[9], y[10], y[11])
+    # 3-vectors are read from y and c as values (vec3) and stored back (put3): an array
+    # slice would cost two atomic reference-count updates per use in the step loop.
+    a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
+    eta1 = vec3(y, 6)
+    Om1 = vec3(y, 9)
     # outer loop, Eq. (8): dxi_ddot = F1 + Pi1 + d1
-    e = (rel[0] - p.x_d, rel[1] - p.y_d, rel[2] - p.z_d)
-    v = (rel[3], rel[4], rel[5])
+    e = (y[Y_REL] - p.x_d, y[Y_REL + 1] - p.y_d, y[Y_REL + 2] - p.z_d)
+    v = vec3(y, Y_REL + 3)
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    P0, c[C_S] = axis_law(GROUP_POSITION, 0, e[0], v[0], F1[0], c[C_Z2], c, p, h)
-    P1, c[C_S + 1] = axis_law(GROUP_POSITION, 1, e[1], v[1], F1[1], c[C_Z2 + 1], c, p, h)
-    P2, c[C_S + 2] = axis_law(GROUP_POSITION, 2, e[2], v[2], F1[2], c[C_Z2 + 2], c, p, h)
-    Pi1 = (P0, P1, P2)
+    Pi1 = law3(GROUP_POSITION, 0, e, v, F1, vec3(c, C_Z2), c, p, h)
     if p.guard > 0.5:
         Pi1 = thrust_guard(Pi1, p)
     nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
@@ -155,16 +185,15 @@ def rpc_step(t, c, y, p, u, h):
              np.arctan((Pi1[0] * cp + Pi1[1] * sp) / Pi1[2]),  # Eq. (20)
              p.psi_1d)
     # command filter, Eq. (10); its pre-step output is the reference of this sample
-    X1 = c[C_X1:C_X1 + 3]
-    X2 = c[C_X2:C_X2 + 3]
     if c[C_INIT] < 0.5:
-        for i in range(3):
-            X1[i] = eta_d[i]
-            X2[i] = 0.0
-    X1_k = (X1[0], X1[1], X1[2])
-    X2_k = (X2[0], X2[1], X2[2])
-    X2_dot = c[C_X2_DOT:C_X2_DOT + 3]
-    command_filter_step(X1, X2, eta_d, p.omega_n, p.Lambda_f, h, X1, X2, X2_dot)
+        put3(c, C_X1, eta_d)
+        put3(c, C_X2, (0.0, 0.0, 0.0))
+    X1_k = vec3(c, C_X1)
+    X2_k = vec3(c, C_X2)
+    X1_n, X2_n, X2_dot = command_filter_step(X1_k, X2_k, eta_d, p.omega_n, p.Lambda_f, h)
+    put3(c, C_X1, X1_n)
+    put3(c, C_X2, X2_n)
+    put3(c, C_X2_DOT, X2_dot)
     ref = eta_d if p.filter_literal > 0.5 else X1_k
     # inner loop, Eq. (9): deta_ddot = F2 + Pi2 + d2
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
@@ -172,10 +201,8 @@ def rpc_step(t, c, y, p, u, h):
     # hat(eta_ddot_1d) = X2_dot is meant (d2 = ... - eta_ddot_1d + hat(eta_ddot_1d)). Same test.
     F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
     meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
-    Q0, c[C_S + 3] = axis_law(GROUP_ATTITUDE, 3, eta1[0] - ref[0], meas2[0], F2[0], c[C_Z4], c, p, h)
-    Q1, c[C_S + 4] = axis_law(GROUP_ATTITUDE, 4, eta1[1] - ref[1], meas2[1], F2[1], c[C_Z4 + 1], c, p, h)
-    Q2, c[C_S + 5] = axis_law(GROUP_ATTITUDE, 5, eta1[2] - ref[2], meas2[2], F2[2], c[C_Z4 + 2], c, p, h)
-    Pi2 = (Q0, Q1, Q2)
+    e2 = (eta1[0] - ref[0], eta1[1] - ref[1], eta1[2] - ref[2])
+    Pi2 = law3(GROUP_ATTITUDE, 3, e2, meas2, F2, vec3(c, C_Z4), c, p, h)
     allocate(T_m, torque_from_Pi(Pi2, eta1, p), p, u)
     apply_limits(u, p, h, c)
     # observers (11), (12) with the realised inputs
@@ -186,36 +213,38 @@ def rpc_step(t, c, y, p, u, h):
         thrust = (u[0] / p.m * R1[0][2], u[0] / p.m * R1[1][2], u[0] / p.m * R1[2][2])
     known1 = (F1[0] + thrust[0], F1[1] + thrust[1], F1[2] + thrust[2])
     if c[C_INIT] < 0.5:
-        for i in range(3):
-            c[C_Z1 + i] = v[i]
-            c[C_Z3 + i] = meas2[i]
+        put3(c, C_Z1, v)
+        put3(c, C_Z3, meas2)
     tau_real = tau_gamma_of(u, p)
     Pi2_real = Pi_from_torque(tau_real, W, p)
     known2 = (F2[0] + Pi2_real[0], F2[1] + Pi2_real[1], F2[2] + Pi2_real[2])
-    z1, z2 = c[C_Z1:C_Z1 + 3], c[C_Z2:C_Z2 + 3]
-    ftdo_vector_step(z1, z2, v, known1, p.lambda_1, p.lambda_2, p.lambda_3, p.p_d, h, z1, z2)  # Eq. (11)
-    z3, z4 = c[C_Z3:C_Z3 + 3], c[C_Z4:C_Z4 + 3]
-    ftdo_vector_step(z3, z4, meas2, known2, p.lambda_4, p.lambda_5, p.lambda_6, p.p_d, h, z3, z4)  # Eq. (12)
-    for i in range(3):
-        c[C_ETA_D + i] = ref[i]  # FIX: log the reference tracked (X1 if "filtered"), not eta_d
-        c[C_PI + i] = Pi1[i]
-        c[C_TAU_G + i] = tau_real[i]
-        c[C_D_HAT_F + i] = c[C_Z2 + i]
-        c[C_D_HAT_T + i] = c[C_Z4 + i]
+    z1, z2 = ftdo_vector_step(vec3(c, C_Z1), vec3(c, C_Z2), v, known1,
+                              p.lambda_1, p.lambda_2, p.lambda_3, p.p_d, h)  # Eq. (11)
+    z3, z4 = ftdo_vector_step(vec3(c, C_Z3), vec3(c, C_Z4), meas2, known2,
+                              p.lambda_4, p.lambda_5, p.lambda_6, p.p_d, h)  # Eq. (12)
+    put3(c, C_Z1, z1)
+    put3(c, C_Z2, z2)
+    put3(c, C_Z3, z3)
+    put3(c, C_Z4, z4)
+    put3(c, C_ETA_D, ref)  # FIX: log the reference tracked (X1 if "filtered"), not eta_d
+    put3(c, C_PI, Pi1)
+    put3(c, C_TAU_G, tau_real)
+    put3(c, C_D_HAT_F, z2)
+    put3(c, C_D_HAT_T, z4)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**STEP_JIT)
 def rac_step(t, c, y, p, u, h):
     """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
-    rel = y[Y_REL:Y_REL + 12]
-    a2 = ship_inertial_acceleration(y[12:24], y[Y_ACC:Y_ACC + 6])
-    eta1, Om1 = (y[6], y[7], y[8]), (y[9], y[10], y[11])
-    eta2, Om2 = (y[15], y[16], y[17]), (y[21], y[22], y[23])
+    a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
+    eta1, Om1 = vec3(y, 6), vec3(y, 9)
+    eta2, Om2 = vec3(y, 15), vec3(y, 21)
     # altitude, Eq. (29): dz_ddot = F3 + Pi3 + d3
     F3 = -p.g - a2[2]  # Eq. (29)
     if c[C_INIT] < 0.5:
-        c[C_Z5] = rel[5]
-    Pi3, c[C_S + 2] = axis_law(GROUP_ALTITUDE, 2, rel[2], rel[5], F3, c[C_Z6], c, p, h)
+        c[C_Z5] = y[Y_REL + 5]
+    Pi3, c[C_S + 2], c[C_KHAT + 2] = axis_law(GROUP_ALTITUDE, y[Y_REL + 2], y[Y_REL + 5], F3,
+                                              c[C_Z6], c[C_KHAT + 2], p, h)
     ctc = np.cos(eta1[0]) * np.cos(eta1[1])
     T_m = p.m * Pi3 / ctc  # Sec. 4.2: T_m = m Pi3 / (c_theta1 c_phi1)
     # relative attitude, Eq. (30): deta_ddot = F4 + Pi4 + d4
@@ -223,50 +252,44 @@ def rac_step(t, c, y, p, u, h):
     W2 = R_r(eta2)
     eta2_dot = matvec(W2, Om2)
     s1 = matvec(R_r_dot(eta2, eta2_dot), Om2)
-    s2 = matvec(W2, (y[Y_ACC + 3], y[Y_ACC + 4], y[Y_ACC + 5]))
+    s2 = matvec(W2, vec3(y, Y_ACC + 3))
     F4 = (Fa[0] - s1[0] - s2[0], Fa[1] - s1[1] - s2[1], Fa[2] - s1[2] - s2[2])  # Eq. (30)
+    rel_eta_dot = vec3(y, Y_REL + 9)
     if c[C_INIT] < 0.5:
-        for i in range(3):
-            c[C_Z7 + i] = rel[9 + i]
-    Q0, c[C_S + 3] = axis_law(GROUP_REL_ATTITUDE, 3, rel[6], rel[9], F4[0], c[C_Z8], c, p, h)
-    Q1, c[C_S + 4] = axis_law(GROUP_REL_ATTITUDE, 4, rel[7], rel[10], F4[1], c[C_Z8 + 1], c, p, h)
-    Q2, c[C_S + 5] = axis_law(GROUP_REL_ATTITUDE, 5, rel[8], rel[11], F4[2], c[C_Z8 + 2], c, p, h)
-    Pi4 = (Q0, Q1, Q2)
+        put3(c, C_Z7, rel_eta_dot)
+    Pi4 = law3(GROUP_REL_ATTITUDE, 3, vec3(y, Y_REL + 6), rel_eta_dot, F4, vec3(c, C_Z8), c, p, h)
     allocate(T_m, torque_from_Pi(Pi4, eta1, p), p, u)
     apply_limits(u, p, h, c)
     # observers (31), (32) with the realised inputs
-    c[C_Z5], c[C_Z6] = ftdo_scalar_step(c[C_Z5], c[C_Z6], rel[5], F3 + u[0] / p.m * ctc,
+    c[C_Z5], c[C_Z6] = ftdo_scalar_step(c[C_Z5], c[C_Z6], y[Y_REL + 5], F3 + u[0] / p.m * ctc,
                                         p.lambda_7, p.lambda_8, p.lambda_9, p.p_d, h)  # Eq. (31)
     tau_real = tau_gamma_of(u, p)
     Pi4_real = Pi_from_torque(tau_real, W1, p)
     known = (F4[0] + Pi4_real[0], F4[1] + Pi4_real[1], F4[2] + Pi4_real[2])
-    z7, z8 = c[C_Z7:C_Z7 + 3], c[C_Z8:C_Z8 + 3]
-    ftdo_vector_step(z7, z8, rel[9:12], known, p.lambda_10, p.lambda_11, p.lambda_12, p.p_d, h, z7, z8)  # Eq. (32)
-    for i in range(3):
-        c[C_ETA_D + i] = eta2[i]
-        c[C_TAU_G + i] = tau_real[i]
-        c[C_D_HAT_T + i] = c[C_Z8 + i]
-    c[C_PI] = 0.0
-    c[C_PI + 1] = 0.0
-    c[C_PI + 2] = Pi3
-    c[C_D_HAT_F] = 0.0
-    c[C_D_HAT_F + 1] = 0.0
-    c[C_D_HAT_F + 2] = c[C_Z6]
+    z7, z8 = ftdo_vector_step(vec3(c, C_Z7), vec3(c, C_Z8), rel_eta_dot, known,
+                              p.lambda_10, p.lambda_11, p.lambda_12, p.p_d, h)  # Eq. (32)
+    put3(c, C_Z7, z7)
+    put3(c, C_Z8, z8)
+    put3(c, C_ETA_D, eta2)
+    put3(c, C_TAU_G, tau_real)
+    put3(c, C_D_HAT_T, z8)
+    put3(c, C_PI, (0.0, 0.0, Pi3))
+    put3(c, C_D_HAT_F, (0.0, 0.0, c[C_Z6]))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**STEP_JIT)
 def hover_reached(y, c, p):
     """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7)."""
-    rel = y[Y_REL:Y_REL + 12]
-    e = np.sqrt((rel[0] - p.x_d) ** 2 + (rel[1] - p.y_d) ** 2 + (rel[2] - p.z_d) ** 2)
-    v = np.sqrt(rel[3] ** 2 + rel[4] ** 2 + rel[5] ** 2)
+    r = Y_REL
+    e = np.sqrt((y[r] - p.x_d) ** 2 + (y[r + 1] - p.y_d) ** 2 + (y[r + 2] - p.z_d) ** 2)
+    v = np.sqrt(y[r + 3] ** 2 + y[r + 4] ** 2 + y[r + 5] ** 2)
     a = 0.0
     for i in range(3):
         a += (y[6 + i] - c[C_ETA_D + i]) ** 2
     return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**STEP_JIT)
 def open_loop_step(t, c, y, p, u, h):
     """Constant rotor inputs u_open (the hover trim by default; scenario hover-open-loop)."""
     u[0] = p.u_open_0
@@ -275,7 +298,7 @@ def open_loop_step(t, c, y, p, u, h):
     u[3] = p.u_open_3
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**STEP_JIT)
 def builtin_control(t, c, y, p, u, h):
     """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC."""
     if p.law == LAW_OPEN_LOOP:
@@ -292,11 +315,10 @@ def builtin_control(t, c, y, p, u, h):
             # continuous hand-over: RAC observers start from the RPC estimates
             c[C_PHASE] = 1.0
             c[C_T_SWITCH] = t
-            rel = y[Y_REL:Y_REL + 12]
-            c[C_Z5] = rel[5]
+            c[C_Z5] = y[Y_REL + 5]
             c[C_Z6] = c[C_Z2 + 2]
             for i in range(3):
-                c[C_Z7 + i] = rel[9 + i]
+                c[C_Z7 + i] = y[Y_REL + 9 + i]
                 c[C_Z8 + i] = c[C_Z4 + i]
     if c[C_PHASE] == 0.0:
         rpc_step(t, c, y, p, u, h)

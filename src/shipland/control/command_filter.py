@@ -9,17 +9,14 @@ import numba
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def command_filter_step(X1, X2, eta_d, omega_n, Lambda, h, X1_out, X2_out, X2_dot_out):
-    """One explicit Euler step of (10) on 3-vectors; outputs may alias the inputs.
-
-    X2_dot_out receives the derivative X2_dot at the old state (hat eta_ddot_1d).
-    """
+def command_filter_step(X1, X2, eta_d, omega_n, Lambda, h):
+    """One explicit Euler step of (10) on 3-vectors; returns (X1_new, X2_new, X2_dot) as
+    3-tuples, X2_dot being the derivative at the old state (hat eta_ddot_1d)."""
     w2 = omega_n * omega_n
     two_zw = 2.0 * Lambda * omega_n
-    for i in range(3):
-        x1 = X1[i]
-        x2 = X2[i]
-        x2_dot = -two_zw * x2 - w2 * (x1 - eta_d[i])  # Eq. (10)
-        X1_out[i] = x1 + h * x2  # Eq. (10): X1_dot = X2
-        X2_out[i] = x2 + h * x2_dot
-        X2_dot_out[i] = x2_dot
+    X2_dot = (-two_zw * X2[0] - w2 * (X1[0] - eta_d[0]),  # Eq. (10)
+              -two_zw * X2[1] - w2 * (X1[1] - eta_d[1]),
+              -two_zw * X2[2] - w2 * (X1[2] - eta_d[2]))
+    return ((X1[0] + h * X2[0], X1[1] + h * X2[1], X1[2] + h * X2[2]),  # Eq. (10): X1_dot = X2
+            (X2[0] + h * X2_dot[0], X2[1] + h * X2_dot[1], X2[2] + h * X2_dot[2]),
+            X2_dot)

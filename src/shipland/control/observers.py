@@ -18,16 +18,13 @@ import numba
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h, z1_out, z2_out):
-    """Euler step of the 3-vector observer (11)/(12)/(32); writes z1_out, z2_out.
+def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
+    """Euler step of the 3-vector observer (11)/(12)/(32); returns (z1_new, z2_new).
 
-    The outputs may alias z1, z2: component i of the inputs is read before component i
-    of the outputs is written.
+    z1, z2, meas, known: 3-vectors (tuples or arrays); the results are 3-tuples.
     """
-    n2 = 0.0
-    for i in range(3):
-        kap = z1[i] - meas[i]  # kappa = z1 - measured rate
-        n2 += kap * kap
+    kap = (z1[0] - meas[0], z1[1] - meas[1], z1[2] - meas[2])  # kappa = z1 - measured rate
+    n2 = kap[0] * kap[0] + kap[1] * kap[1] + kap[2] * kap[2]
     if n2 > 0.0:
         nk = math.sqrt(n2)  # ||kappa||; the 1/2 and 1 powers are square roots, not exp/log
         g1 = lambda_a / math.sqrt(nk) + lambda_b * math.pow(nk, p_d - 1.0)
@@ -35,11 +32,12 @@ def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h, 
     else:
         g1 = 0.0
         g2 = 0.0
-    for i in range(3):
-        kap = z1[i] - meas[i]  # z1[i] not yet overwritten even if z1_out is z1
-        z2_i = z2[i]
-        z1_out[i] = z1[i] + h * (-g1 * kap + z2_i + known[i])  # Eq. (11)/(12)/(32), z1_dot
-        z2_out[i] = z2_i - h * g2 * kap  # Eq. (11)/(12)/(32), z2_dot
+    return ((z1[0] + h * (-g1 * kap[0] + z2[0] + known[0]),  # Eq. (11)/(12)/(32), z1_dot
+             z1[1] + h * (-g1 * kap[1] + z2[1] + known[1]),
+             z1[2] + h * (-g1 * kap[2] + z2[2] + known[2])),
+            (z2[0] - h * g2 * kap[0],  # Eq. (11)/(12)/(32), z2_dot
+             z2[1] - h * g2 * kap[1],
+             z2[2] - h * g2 * kap[2]))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

@@ -546,7 +546,16 @@ def from_dict(data):
     errors = structural_errors(sc)
     if errors:
         raise ScenarioError(errors)
+    object.__setattr__(sc, "_validated", True)  # see is_validated
     return sc
+
+
+def is_validated(sc):
+    """True for a Scenario made by :func:`from_dict` (frozen, so it stays valid).
+
+    ``dataclasses.replace`` builds a new object without the mark: it is validated again.
+    """
+    return isinstance(sc, Scenario) and sc.__dict__.get("_validated", False)
 
 
 def load_scenario(name_or_path, overrides=()):

@@ -14,26 +14,31 @@ from shipland.models.rotations import R_r, R_r_inv, R_t, cross, matTvec, matvec
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def ship_inertial_acceleration(x2, acc_body):
-    """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [REVIEW 2.5]; acc_body = [V_2_dot, Omega_2_dot]."""
-    c = cross((x2[9], x2[10], x2[11]), (x2[6], x2[7], x2[8]))
-    return matvec(R_t((x2[3], x2[4], x2[5])), (c[0] + acc_body[0], c[1] + acc_body[1],
-                                               c[2] + acc_body[2]))
+def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0):
+    """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [REVIEW 2.5]; acc_body = [V_2_dot, Omega_2_dot].
+
+    The ship state starts at index ``i0`` of ``x2`` and the accelerations at ``j0`` of
+    ``acc_body`` (a controller passes its measurement twice: ``(y, y, 12, Y_ACC)``).
+    """
+    c = cross((x2[i0 + 9], x2[i0 + 10], x2[i0 + 11]), (x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]))
+    return matvec(R_t((x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])),
+                  (c[0] + acc_body[j0], c[1] + acc_body[j0 + 1], c[2] + acc_body[j0 + 2]))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def relative_state(x, out):
-    """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state x (24)."""
+def relative_state(x, out, j0=0):
+    """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state
+    x (24), written into out[j0:j0 + 12] (x may be the measurement y, out too)."""
     eta1 = (x[6], x[7], x[8])
     eta2 = (x[15], x[16], x[17])
     V2i = matvec(R_t(eta2), (x[18], x[19], x[20]))
     e1 = matvec(R_r(eta1), (x[9], x[10], x[11]))
     e2 = matvec(R_r(eta2), (x[21], x[22], x[23]))
     for i in range(3):
-        out[i] = x[i] - x[12 + i]  # Eq. (7): xi = xi_1 - xi_2
-        out[3 + i] = x[3 + i] - V2i[i]  # Eq. (7): V = V_1 - R_t2 V_2
-        out[6 + i] = x[6 + i] - x[15 + i]  # Eq. (7): eta = eta_1 - eta_2
-        out[9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2
+        out[j0 + i] = x[i] - x[12 + i]  # Eq. (7): xi = xi_1 - xi_2
+        out[j0 + 3 + i] = x[3 + i] - V2i[i]  # Eq. (7): V = V_1 - R_t2 V_2
+        out[j0 + 6 + i] = x[6 + i] - x[15 + i]  # Eq. (7): eta = eta_1 - eta_2
+        out[j0 + 9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

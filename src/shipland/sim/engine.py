@@ -20,7 +20,7 @@ import numba
 import numpy as np
 from numba.core.registry import CPUDispatcher as Dispatcher
 
-from shipland.control.cascade import builtin_control
+from shipland.control.cascade import STEP_JIT, builtin_control
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind
 from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_state
@@ -99,13 +99,14 @@ def python_reference(func, memo=None):
     return new
 
 
-def _rk4_step(t, x, u, w, p, h, out, work):
+def _rk4_step(t, x, u, w, p, h, out, k1, k2, k3, k4, xs):
     """Classical RK4 step of x_dot = f(t, x, u, w, p) with u and w held (ZOH).
 
-    ``work`` is a (5, n) scratch array (stage derivatives and the stage state).
+    ``k1``..``k4`` and ``xs`` are scratch arrays of x's length (stage derivatives and the
+    stage state); separate arrays, since a row view of one (5, n) array would cost
+    atomic reference-count updates in every step.
     """
     n = x.shape[0]
-    k1, k2, k3, k4, xs = work[0], work[1], work[2], work[3], work[4]
     f(t, x, u, w, p, k1)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + 0.5 * h * k1[i]
@@ -189,7 +190,7 @@ def measure(t, x, p, noise, k_ctrl, y):
     acc = ship_accelerations(t, x, p, 12)
     for i in range(6):
         y[Y_ACC + i] = acc[i]
-    relative_state(y[:N_X], y[Y_REL:Y_REL + 12])
+    relative_state(y, y, Y_REL)  # reads y[:N_X], writes y[Y_REL:Y_REL + 12]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -220,7 +221,8 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
     rel = np.empty(12)
     dtrue = np.empty(6)
     ua = np.empty(7)
-    work = np.empty((5, N_X))
+    u_c = np.zeros(4)  # the controller's output [T_m, T_t, a_s, b_s]
+    k1, k2, k3, k4, xs = np.empty(N_X), np.empty(N_X), np.empty(N_X), np.empty(N_X), np.empty(N_X)
     summary[:] = np.nan
     summary[S_STATUS] = STATUS_RUNNING
     summary[S_PEAK_TM] = 0.0
@@ -236,11 +238,19 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
         # -- digital controller (ZOH) --------------------------------------------
         if k % ctrl_every == 0:
             k_ctrl = k // ctrl_every
-            measure(t, x, p, noise, k_ctrl, ybuf[k_ctrl % (delay + 1)])
-            src = ybuf[(k_ctrl - delay) % (delay + 1)] if k_ctrl >= delay else ybuf[0]
-            for i in range(N_Y):
-                y[i] = src[i]
-            control(t, c, y, p, u[:4], h * ctrl_every)  # noqa: F821 (bound by specialise)
+            if delay == 0:
+                measure(t, x, p, noise, k_ctrl, y)
+            else:  # ring buffer of the last delay + 1 samples (row indices, no views)
+                measure(t, x, p, noise, k_ctrl, y)
+                r = k_ctrl % (delay + 1)
+                for i in range(N_Y):
+                    ybuf[r, i] = y[i]
+                r = (k_ctrl - delay) % (delay + 1) if k_ctrl >= delay else 0
+                for i in range(N_Y):
+                    y[i] = ybuf[r, i]
+            control(t, c, y, p, u_c, h * ctrl_every)  # noqa: F821 (bound by specialise)
+            for i in range(4):
+                u[i] = u_c[i]
             for i in range(3):
                 u[4 + i] = c[C_PI + i] if c[C_PHASE] == 0.0 else 0.0
             summary[S_PEAK_TM] = max(summary[S_PEAK_TM], abs(u[0]))
@@ -293,7 +303,7 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
             break
         # -- plant -----------------------------------------------------------------
         rk4_plant(t, x, (ua[0], ua[1], ua[2], ua[3], ua[4], ua[5], ua[6]),
-                  (w[0], w[1], w[2], w[3], w[4], w[5]), p, h, xn, work)
+                  (w[0], w[1], w[2], w[3], w[4], w[5]), p, h, xn, k1, k2, k3, k4, xs)
         ev, info = state_event(xn, p)
         if ev == STATUS_RUNNING or ev == STATUS_LEFT_ENVELOPE:
             for i in range(N_X):
@@ -326,12 +336,13 @@ def make_rk4(f):
 
     @numba.njit(nogil=True, error_model="numpy")
     def step(t, x, u, w, p, h, out):
-        core(t, x, u, w, p, h, out, np.empty((5, x.shape[0])))
+        n = x.shape[0]
+        core(t, x, u, w, p, h, out, np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
 
     return step
 
 
-rk4_plant = numba.njit(cache=True, nogil=True, error_model="numpy")(specialise(_rk4_step, f=plant_rhs))
+rk4_plant = numba.njit(**STEP_JIT)(specialise(_rk4_step, f=plant_rhs))  # no NRT: see STEP_JIT
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 run_batch = numba.njit(**_JIT)(specialise(
     _run_batch, run_one=numba.njit(**_JIT)(specialise(_run_one, control=builtin_control))))

@@ -12,13 +12,14 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from shipland.disturbances.turbulence import turbulence_realization
-from shipland.experiments.scenario import from_dict, pack_params, to_state
+from shipland.experiments.scenario import from_dict, is_validated, pack_params, to_state
 from shipland.experiments.schema import to_dict
 from shipland.sim import layout as L
 from shipland.sim.engine import batch_kernel, python_reference
 from shipland.sim.result import SimResult
 
 STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = range(5)
+_BLOCK = 4  # runs realised, then simulated, together in a worker thread
 
 
 def run_seed(root_seed, run):
@@ -26,14 +27,21 @@ def run_seed(root_seed, run):
     return np.random.SeedSequence(int(root_seed), spawn_key=(int(run),))
 
 
-def realize(sc, run, root_seed=None):
-    """Per-run kernel inputs: (params record, x0, turbulence (n, 6), noise (n, 9))."""
+def realize(sc, run, root_seed=None, base=None):
+    """Per-run kernel inputs: (params record, x0, turbulence (n, 6), noise (n, 9)).
+
+    ``base``: ``pack_params(sc)`` if the caller already has it (a batch packs it once).
+    """
     root_seed = sc.sim.seed if root_seed is None else root_seed
     streams = [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(5)]
     varrho = (streams[STREAM_WAVES].uniform(0.0, 2 * np.pi, 3) if sc.ship.random_phases
               else np.array(sc.ship.phases, dtype=float))
     ship_phases = streams[STREAM_SHIP].uniform(0.0, 2 * np.pi, 6)
-    p = pack_params(sc, varrho, ship_phases)
+    p = (pack_params(sc) if base is None else base).copy()
+    for i in range(3):
+        p[f"varrho_{i + 1}"] = varrho[i]
+    for i in range(6):
+        p[f"dship_phase_{i + 1}"] = ship_phases[i]
     x0 = to_state(sc, varrho)[0]
     d = sc.dispersion
     g = streams[STREAM_DISPERSION]
@@ -63,16 +71,6 @@ def realize(sc, run, root_seed=None):
     return p, x0, turb, noise
 
 
-def _stack(arrays, width):
-    n = max(a.shape[0] for a in arrays)
-    out = np.zeros((len(arrays), n, width))
-    for i, a in enumerate(arrays):
-        out[i, :a.shape[0]] = a
-        if 0 < a.shape[0] < n:
-            out[i, a.shape[0]:] = a[-1]
-    return out
-
-
 def default_threads():
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
 
@@ -99,16 +97,17 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     if backend not in ("compiled", "python"):
         raise ValueError(f"backend must be 'compiled' or 'python', not {backend!r}")
     # A Scenario from load_scenario is valid; one edited with dataclasses.replace may not
-    # be: validate again (a few ms) so the kernels never see an invalid configuration.
-    sc = from_dict(to_dict(scenario))
+    # be: validate it again so the kernels never see an invalid configuration.
+    sc = scenario if is_validated(scenario) else from_dict(to_dict(scenario))
     runs = list(range(n_runs) if runs is None else runs)
     root_seed = sc.sim.seed if root_seed is None else int(root_seed)
-    real = [realize(sc, i, root_seed) for i in runs]
     N = len(runs)
-    P = np.array([r[0] for r in real], dtype=L.PARAM_DTYPE).view(np.recarray)  # p.m in pure Python too
-    X0 = np.array([r[1] for r in real])
-    turb = _stack([r[2] for r in real], 6)
-    noise = _stack([r[3] for r in real], 9)
+    base = pack_params(sc)
+    p0, x00, turb0, noise0 = realize(sc, runs[0], root_seed, base) if N else (base, None, np.zeros((0, 6)), np.zeros((0, 9)))
+    P = np.zeros(N, dtype=L.PARAM_DTYPE).view(np.recarray)  # p.m in pure Python too
+    X0 = np.zeros((N, L.N_X))
+    turb = np.zeros((N,) + turb0.shape)  # every run of a scenario has the same lengths
+    noise = np.zeros((N,) + noise0.shape)
     C = np.zeros((N, L.N_C))
     n_steps, h = sc.n_steps, sc.sim.dt
     log_every = sc.log_every if log else 0
@@ -122,9 +121,15 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
         kernel = python_reference(kernel)
 
     def work(lo, hi):
-        args = (0.0, X0[lo:hi], C[lo:hi], P[lo:hi], turb[lo:hi], noise[lo:hi], n_steps, h,
-                sc.ctrl_every, log_every, logs[lo:hi], summaries[lo:hi], n_logged[lo:hi])
-        kernel(*args)
+        # Realise in small blocks inside the worker: the Python part (GIL) of one thread
+        # overlaps the compiled runs (no GIL) of the others.
+        for a in range(lo, hi, _BLOCK):
+            b = min(a + _BLOCK, hi)
+            for i in range(a, b):
+                P[i], X0[i], turb[i], noise[i] = ((p0, x00, turb0, noise0) if i == 0
+                                                  else realize(sc, runs[i], root_seed, base))
+            kernel(0.0, X0[a:b], C[a:b], P[a:b], turb[a:b], noise[a:b], n_steps, h,
+                   sc.ctrl_every, log_every, logs[a:b], summaries[a:b], n_logged[a:b])
 
     k = 1 if backend == "python" else min(N, threads or default_threads())  # GIL: no gain
     if k <= 1:
