@@ -36,6 +36,7 @@ def _configure_numba_cache():
     for f in sorted(f for d in KERNEL_PACKAGES for f in (root / d).rglob("*.py")):
         h.update(f.relative_to(root).as_posix().encode())
         h.update(f.read_bytes())
+    h.update(os.environ.get("SHIPLAND_SIMD", "1").encode())  # models.vmath's choice
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     folder = base / "shipland" / "numba" / h.hexdigest()[:16]
     numba.config.CACHE_DIR = str(folder)

@@ -20,11 +20,13 @@ import numba
 import numpy as np
 
 from shipland.control.command_filter import command_filter_step
-from shipland.control.ntsm import adaptive_smc, adaptive_smc_k_dot, finite_time, ntsm_fixed_time
+from shipland.control.ntsm import (adaptive_smc, adaptive_smc_k_dot, finite_time,
+                                   ntsm_fixed_time, ntsm_fixed_time3)
 from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import ship_inertial_acceleration
 from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matvec
+from shipland.models.vmath import cos3
 from shipland.sim.layout import (
     C_D_HAT_F, C_D_HAT_T, C_ETA_D, C_INIT, C_KHAT, C_PHASE, C_PI, C_S, C_SAT, C_T_SWITCH,
     C_TAU_G, C_X1, C_X2, C_Z1, C_Z2, C_Z3, C_Z4, C_Z5, C_Z6, C_Z7, C_Z8, LAW_ASMC,
@@ -40,37 +42,39 @@ GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
 STEP_JIT = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def group_gains(group, p):
+    """The fixed-time gains (alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi) and the
+    comparators' (k_alpha, k_beta, c_lin) of a channel group: RPC position 1/2, RPC attitude
+    3/4, RAC altitude 5/6, RAC attitude 7/8."""
+    if group == GROUP_POSITION:
+        return ((p.alpha_1, p.beta_1, p.alpha_2, p.beta_2, p.ea_1, p.eb_1, p.ec_1, p.ea_2,
+                 p.eb_2, p.varpi_1), (p.k_alpha_1, p.k_beta_1, p.asmc_c_1))
+    if group == GROUP_ATTITUDE:
+        return ((p.alpha_3, p.beta_3, p.alpha_4, p.beta_4, p.ea_3, p.eb_3, p.ec_3, p.ea_4,
+                 p.eb_4, p.varpi_2), (p.k_alpha_2, p.k_beta_2, p.asmc_c_2))
+    if group == GROUP_ALTITUDE:
+        return ((p.alpha_5, p.beta_5, p.alpha_6, p.beta_6, p.ea_5, p.eb_5, p.ec_5, p.ea_6,
+                 p.eb_6, p.varpi_3), (p.k_alpha_3, p.k_beta_3, p.asmc_c_3))
+    return ((p.alpha_7, p.beta_7, p.alpha_8, p.beta_8, p.ea_7, p.eb_7, p.ec_7, p.ea_8,
+             p.eb_8, p.varpi_4), (p.k_alpha_4, p.k_beta_4, p.asmc_c_4))
+
+
 @numba.njit(**STEP_JIT)
 def axis_law(group, e, v, F, d_hat, k_hat, p, h):
     """One channel of the sliding law selected by p.law; returns (Pi, s, k_hat_new).
 
-    ``group`` picks the gain set (RPC position 1/2, RPC attitude 3/4, RAC altitude 5/6,
-    RAC attitude 7/8); ``k_hat`` is the channel's adaptive gain (adaptive SMC only,
-    returned unchanged by the other laws).
+    ``group`` picks the gain set (:func:`group_gains`); ``k_hat`` is the channel's
+    adaptive gain (adaptive SMC only, returned unchanged by the other laws).
     """
-    if group == GROUP_POSITION:
-        al_s, be_s, al_r, be_r = p.alpha_1, p.beta_1, p.alpha_2, p.beta_2
-        a, b, cc, r1, r2, varpi = p.ea_1, p.eb_1, p.ec_1, p.ea_2, p.eb_2, p.varpi_1
-        k_al, k_be, c_lin = p.k_alpha_1, p.k_beta_1, p.asmc_c_1
-    elif group == GROUP_ATTITUDE:
-        al_s, be_s, al_r, be_r = p.alpha_3, p.beta_3, p.alpha_4, p.beta_4
-        a, b, cc, r1, r2, varpi = p.ea_3, p.eb_3, p.ec_3, p.ea_4, p.eb_4, p.varpi_2
-        k_al, k_be, c_lin = p.k_alpha_2, p.k_beta_2, p.asmc_c_2
-    elif group == GROUP_ALTITUDE:
-        al_s, be_s, al_r, be_r = p.alpha_5, p.beta_5, p.alpha_6, p.beta_6
-        a, b, cc, r1, r2, varpi = p.ea_5, p.eb_5, p.ec_5, p.ea_6, p.eb_6, p.varpi_3
-        k_al, k_be, c_lin = p.k_alpha_3, p.k_beta_3, p.asmc_c_3
-    else:
-        al_s, be_s, al_r, be_r = p.alpha_7, p.beta_7, p.alpha_8, p.beta_8
-        a, b, cc, r1, r2, varpi = p.ea_7, p.eb_7, p.ec_7, p.ea_8, p.eb_8, p.varpi_4
-        k_al, k_be, c_lin = p.k_alpha_4, p.k_beta_4, p.asmc_c_4
+    g, (k_al, k_be, c_lin) = group_gains(group, p)
     if p.law == LAW_FINITE_TIME:
         Pi, s = finite_time(e, v, F, d_hat, k_al, k_be, p.ft_gamma, p.ft_rho)
         return Pi, s, k_hat
     if p.law == LAW_ASMC:
         Pi, s = adaptive_smc(e, v, F, d_hat * p.asmc_use_d_hat, c_lin, k_hat, p.asmc_phi)
         return Pi, s, k_hat + h * adaptive_smc_k_dot(s, p.asmc_gamma_k)
-    Pi, s = ntsm_fixed_time(e, v, F, d_hat, al_s, be_s, al_r, be_r, a, b, cc, r1, r2, varpi)
+    Pi, s = ntsm_fixed_time(e, v, F, d_hat, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9])
     return Pi, s, k_hat
 
 
@@ -89,15 +93,22 @@ def put3(a, i, v):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def law3(group, slot, e, v, F, d_hat, c, p, h):
-    """:func:`axis_law` on the three channels of a loop; stores s and k_hat in c, returns Pi."""
-    P0, c[C_S + slot], c[C_KHAT + slot] = axis_law(group, e[0], v[0], F[0], d_hat[0],
-                                                   c[C_KHAT + slot], p, h)
-    P1, c[C_S + slot + 1], c[C_KHAT + slot + 1] = axis_law(group, e[1], v[1], F[1], d_hat[1],
-                                                           c[C_KHAT + slot + 1], p, h)
-    P2, c[C_S + slot + 2], c[C_KHAT + slot + 2] = axis_law(group, e[2], v[2], F[2], d_hat[2],
-                                                           c[C_KHAT + slot + 2], p, h)
-    return P0, P1, P2
+def law3(group, e, v, F, d_hat, k_hat, p, h):
+    """:func:`axis_law` on the three channels of a loop (3-tuples); returns (Pi, s, k_hat_new).
+
+    The fixed-time law runs the three channels together (``ntsm_fixed_time3``, SIMD).
+    Pure: the caller stores s and k_hat (numba 0.68 can drop array stores made inside a
+    function inlined into an inlined function).
+    """
+    if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
+        g = group_gains(group, p)[0]
+        Pi, s = ntsm_fixed_time3(e, v, F, d_hat, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7],
+                                 g[8], g[9])
+        return Pi, s, k_hat
+    r0 = axis_law(group, e[0], v[0], F[0], d_hat[0], k_hat[0], p, h)
+    r1 = axis_law(group, e[1], v[1], F[1], d_hat[1], k_hat[1], p, h)
+    r2 = axis_law(group, e[2], v[2], F[2], d_hat[2], k_hat[2], p, h)
+    return (r0[0], r1[0], r2[0]), (r0[1], r1[1], r2[1]), (r0[2], r1[2], r2[2])
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -175,7 +186,9 @@ def rpc_step(t, c, y, p, u, h):
     e = (y[Y_REL] - p.x_d, y[Y_REL + 1] - p.y_d, y[Y_REL + 2] - p.z_d)
     v = vec3(y, Y_REL + 3)
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    Pi1 = law3(GROUP_POSITION, 0, e, v, F1, vec3(c, C_Z2), c, p, h)
+    Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), p, h)
+    put3(c, C_S, s1)
+    put3(c, C_KHAT, k1)
     if p.guard > 0.5:
         Pi1 = thrust_guard(Pi1, p)
     nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
@@ -202,7 +215,9 @@ def rpc_step(t, c, y, p, u, h):
     F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
     meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
     e2 = (eta1[0] - ref[0], eta1[1] - ref[1], eta1[2] - ref[2])
-    Pi2 = law3(GROUP_ATTITUDE, 3, e2, meas2, F2, vec3(c, C_Z4), c, p, h)
+    Pi2, s2, k2 = law3(GROUP_ATTITUDE, e2, meas2, F2, vec3(c, C_Z4), vec3(c, C_KHAT + 3), p, h)
+    put3(c, C_S + 3, s2)
+    put3(c, C_KHAT + 3, k2)
     allocate(T_m, torque_from_Pi(Pi2, eta1, p), p, u)
     apply_limits(u, p, h, c)
     # observers (11), (12) with the realised inputs
@@ -245,7 +260,8 @@ def rac_step(t, c, y, p, u, h):
         c[C_Z5] = y[Y_REL + 5]
     Pi3, c[C_S + 2], c[C_KHAT + 2] = axis_law(GROUP_ALTITUDE, y[Y_REL + 2], y[Y_REL + 5], F3,
                                               c[C_Z6], c[C_KHAT + 2], p, h)
-    ctc = np.cos(eta1[0]) * np.cos(eta1[1])
+    c1 = cos3(eta1[0], eta1[1], eta1[2])  # the same SIMD call as R_r(eta1)'s
+    ctc = c1[0] * c1[1]
     T_m = p.m * Pi3 / ctc  # Sec. 4.2: T_m = m Pi3 / (c_theta1 c_phi1)
     # relative attitude, Eq. (30): deta_ddot = F4 + Pi4 + d4
     W1, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
@@ -257,7 +273,10 @@ def rac_step(t, c, y, p, u, h):
     rel_eta_dot = vec3(y, Y_REL + 9)
     if c[C_INIT] < 0.5:
         put3(c, C_Z7, rel_eta_dot)
-    Pi4 = law3(GROUP_REL_ATTITUDE, 3, vec3(y, Y_REL + 6), rel_eta_dot, F4, vec3(c, C_Z8), c, p, h)
+    Pi4, s4, k4 = law3(GROUP_REL_ATTITUDE, vec3(y, Y_REL + 6), rel_eta_dot, F4, vec3(c, C_Z8),
+                       vec3(c, C_KHAT + 3), p, h)
+    put3(c, C_S + 3, s4)
+    put3(c, C_KHAT + 3, k4)
     allocate(T_m, torque_from_Pi(Pi4, eta1, p), p, u)
     apply_limits(u, p, h, c)
     # observers (31), (32) with the realised inputs

@@ -9,7 +9,8 @@ vector laws. Exponents are passed as floats:
 
 Power conventions (REVIEW §1): ``|e|^(a-b)`` (even numerator 46), ``sig(e, a-b-1)``
 (odd numerator 1), ``|v|^(c-1)`` (even numerator 2), ``sig(v, 2-c)``, ``sig(kv, c)``.
-Several powers of one base share one ``log|x|``.
+Several powers of one base share one ``log|x|``, and the three channels of a loop share
+each SIMD call (``models.vmath``).
 
 Closed loop (own derivation, agrees with REVIEW §2.10). With ``e_dot = v`` and
 ``v_dot = F + Pi + d``, ``k_dot = -alpha_s (a-b) k^2 sig(e, a-b-1) v``, so
@@ -27,43 +28,83 @@ import math
 
 import numba
 
-from shipland.control.powers import mu_nu_from_x, sig
+from shipland.control.powers import mu_nu3, sig
+from shipland.models.vmath import exp3, log3
+
+
+# The fixed-time law is written once, for the three channels of a loop at a time: each
+# fractional power of the three channels is then one SIMD call (models.vmath). The
+# one-channel functions below run it with the channel in lane 0.
+_INLINE = dict(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@numba.njit(**_INLINE)
+def _log_arg(x):
+    """|x| as the argument of a logarithm; 1 at x = 0 (the caller sets that power to 0)."""
+    return abs(x) if x != 0.0 else 1.0
+
+
+@numba.njit(**_INLINE)
+def _one(x):
+    """A channel as lane 0 of the three-channel functions."""
+    return x, 0.0, 0.0
+
+
+@numba.njit(**_INLINE)
+def reaching_law3(s, alpha_r, beta_r, r1, r2):
+    """G(s) = alpha_r sig(s, r1) + beta_r sig(s, r2) (bracket of (18), Lemma 1 form), per channel."""
+    ls = log3(_log_arg(s[0]), _log_arg(s[1]), _log_arg(s[2]))
+    p1 = exp3(r1 * ls[0], r1 * ls[1], r1 * ls[2])
+    p2 = exp3(r2 * ls[0], r2 * ls[1], r2 * ls[2])
+    return (_reaching_lane(s[0], p1[0], p2[0], alpha_r, beta_r),
+            _reaching_lane(s[1], p1[1], p2[1], alpha_r, beta_r),
+            _reaching_lane(s[2], p1[2], p2[2], alpha_r, beta_r))
+
+
+@numba.njit(**_INLINE)
+def _reaching_lane(s, p1, p2, alpha_r, beta_r):
+    return math.copysign(alpha_r * p1 + beta_r * p2, s) if s != 0.0 else 0.0
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def reaching_law(s, alpha_r, beta_r, r1, r2):
-    """G(s) = alpha_r sig(s, r1) + beta_r sig(s, r2) (bracket of (18), Lemma 1 form)."""
-    if s == 0.0:
-        return 0.0
-    ls = math.log(abs(s))
-    return math.copysign(alpha_r * math.exp(r1 * ls) + beta_r * math.exp(r2 * ls), s)
+    """One channel of :func:`reaching_law3`."""
+    return reaching_law3(_one(s), alpha_r, beta_r, r1, r2)[0]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _surface_terms(e, v, alpha_s, beta_s, a, b, c):
-    """Shared pieces of (16): (s, k, k^(-c), sig(e, a-b-1), x = |v|^(c-1), |k v|^(c-1))."""
-    ab = a - b
-    if e == 0.0:
-        e_ab = 0.0
-        sig_e = 0.0
-    else:
-        e_ab = math.exp(ab * math.log(abs(e)))  # |e|^(a-b): even numerator, so k > 0 always
-        sig_e = e_ab / e  # sig(e, a-b-1) = |e|^(a-b)/e (0 only if |e|^(a-b) underflows, |e| < 1e-300)
-    den = alpha_s * e_ab + beta_s
+@numba.njit(**_INLINE)
+def _surface_lane(e, v, e_ab, den, k_mc, x):
     k = 1.0 / den  # Eq. (16): k = (alpha |e|^(a-b) + beta)^-1
-    k_mc = math.exp(c * math.log(den))  # k^(-c)
-    if v == 0.0:
-        return e, k, k_mc, sig_e, 0.0, 0.0
-    x = math.exp((c - 1.0) * math.log(abs(v)))  # |v|^(c-1), the mu argument
+    sig_e = e_ab / e if e != 0.0 else 0.0  # sig(e, a-b-1) = |e|^(a-b)/e (0 only if |e|^(a-b) underflows)
     kv_cm1 = x * den / k_mc  # |k v|^(c-1) = k^(c-1) |v|^(c-1)
     s = e + math.copysign(kv_cm1 * k * abs(v), v)  # Eq. (16)/(22)/(33)/(34): e + sig(k v, c)
     return s, k, k_mc, sig_e, x, kv_cm1
 
 
+@numba.njit(**_INLINE)
+def _surface_terms3(e, v, alpha_s, beta_s, a, b, c):
+    """Shared pieces of (16) per channel: (s, k, k^(-c), sig(e, a-b-1), x = |v|^(c-1), |k v|^(c-1))."""
+    ab = a - b
+    le = log3(_log_arg(e[0]), _log_arg(e[1]), _log_arg(e[2]))
+    lv = log3(_log_arg(v[0]), _log_arg(v[1]), _log_arg(v[2]))
+    pe = exp3(ab * le[0], ab * le[1], ab * le[2])  # |e|^(a-b): even numerator, so k > 0 always
+    px = exp3((c - 1.0) * lv[0], (c - 1.0) * lv[1], (c - 1.0) * lv[2])  # |v|^(c-1), the mu argument
+    e_ab = (pe[0] if e[0] != 0.0 else 0.0, pe[1] if e[1] != 0.0 else 0.0,
+            pe[2] if e[2] != 0.0 else 0.0)
+    x = (px[0] if v[0] != 0.0 else 0.0, px[1] if v[1] != 0.0 else 0.0,
+         px[2] if v[2] != 0.0 else 0.0)
+    den = (alpha_s * e_ab[0] + beta_s, alpha_s * e_ab[1] + beta_s, alpha_s * e_ab[2] + beta_s)
+    ld = log3(den[0], den[1], den[2])
+    k_mc = exp3(c * ld[0], c * ld[1], c * ld[2])  # k^(-c)
+    return (_surface_lane(e[0], v[0], e_ab[0], den[0], k_mc[0], x[0]),
+            _surface_lane(e[1], v[1], e_ab[1], den[1], k_mc[1], x[1]),
+            _surface_lane(e[2], v[2], e_ab[2], den[2], k_mc[2], x[2]))
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_surface(e, v, alpha, beta, a, b, c):
     """Nonsingular fixed-time terminal sliding surface s = e + sig(k v, c), Eq. (16)."""
-    return _surface_terms(e, v, alpha, beta, a, b, c)[0]
+    return _surface_terms3(_one(e), _one(v), alpha, beta, a, b, c)[0][0]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -74,28 +115,44 @@ def ntsm_s_dot(e, v, v_dot, alpha_s, beta_s, a, b, c):
     rule gives m1/n1 - p1/q1 - 1 = a - b - 1 (= 1/45). The factor (k v)^(q/p-1) has an
     even numerator and is |k v|^(c-1).
     """
-    _, k, _, sig_e, _, kv_cm1 = _surface_terms(e, v, alpha_s, beta_s, a, b, c)
+    _, k, _, sig_e, _, kv_cm1 = _surface_terms3(_one(e), _one(v), alpha_s, beta_s, a, b, c)[0]
     return v + c * kv_cm1 * (k * v_dot - alpha_s * (a - b) * k * k * sig_e * v * v)  # Eq. (17)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def ntsm_fixed_time(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi):
-    """Fixed-time NTSM law (18)/(23)/(35)/(36), corrected per REVIEW §2.10; returns (Pi, s).
-
-    Pi = -F - d_hat + alpha_s (a-b) k sig(e, a-b-1) v^2
-         - (1/c) k^(-c) sig(v, 2-c) - (1/c) k^(-c) nu(v) G(s).
-    """
-    s, k, k_mc, sig_e, x, _ = _surface_terms(e, v, alpha_s, beta_s, a, b, c)
-    nu = mu_nu_from_x(x, varpi)[1]  # nu = mu |v|^(1-c), Eq. (19) times |v|^(1-c)
-    G = reaching_law(s, alpha_r, beta_r, r1, r2)
+@numba.njit(**_INLINE)
+def _law_lane(v, F, d_hat, S, nu, G, alpha_s, a, b, c):
+    _, k, k_mc, sig_e, x, _ = S
     sig_v = v / x if v != 0.0 else 0.0  # sig(v, 2-c) = v |v|^(1-c)
     # DEVIATION: (18) prints exponent (m1-p1)/n1 - p1/q1 - 1 (-1.378, singular at e = 0)
     # and (23) prints (m3-p3)/n3 - 1 and dot-eta^[(2-q3)/p3]; the derivation gives
     # a-b-1 (1/45) and 2-c (5/7), as (35)/(36) print. "-d_dot_1" in (18) is the
     # estimate d_hat_1 = zeta_2. mu |v|^(1-c) is the single bounded nu (REVIEW §2.10).
-    return (
-        -F - d_hat + alpha_s * (a - b) * k * sig_e * v * v - k_mc / c * (sig_v + nu * G)  # Eq. (18)
-    ), s
+    return -F - d_hat + alpha_s * (a - b) * k * sig_e * v * v - k_mc / c * (sig_v + nu * G)  # Eq. (18)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def ntsm_fixed_time3(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi):
+    """Fixed-time NTSM law (18)/(23)/(35)/(36) on three channels with common gains, corrected
+    per REVIEW §2.10; e, v, F, d_hat are 3-tuples; returns (Pi, s), two 3-tuples.
+
+    Pi = -F - d_hat + alpha_s (a-b) k sig(e, a-b-1) v^2
+         - (1/c) k^(-c) sig(v, 2-c) - (1/c) k^(-c) nu(v) G(s).
+    """
+    S = _surface_terms3(e, v, alpha_s, beta_s, a, b, c)
+    s = (S[0][0], S[1][0], S[2][0])
+    _, nu = mu_nu3((S[0][4], S[1][4], S[2][4]), varpi)  # nu = mu |v|^(1-c), Eq. (19) times |v|^(1-c)
+    G = reaching_law3(s, alpha_r, beta_r, r1, r2)
+    return (_law_lane(v[0], F[0], d_hat[0], S[0], nu[0], G[0], alpha_s, a, b, c),
+            _law_lane(v[1], F[1], d_hat[1], S[1], nu[1], G[1], alpha_s, a, b, c),
+            _law_lane(v[2], F[2], d_hat[2], S[2], nu[2], G[2], alpha_s, a, b, c)), s
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def ntsm_fixed_time(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi):
+    """One channel of :func:`ntsm_fixed_time3`; returns (Pi, s)."""
+    Pi, s = ntsm_fixed_time3(_one(e), _one(v), _one(F), _one(d_hat), alpha_s, beta_s, alpha_r,
+                             beta_r, a, b, c, r1, r2, varpi)
+    return Pi[0], s[0]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

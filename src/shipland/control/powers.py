@@ -14,6 +14,8 @@ import math
 
 import numba
 
+from shipland.models.vmath import sin3
+
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def sig(x, r):
@@ -24,18 +26,32 @@ def sig(x, r):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def mu_nu_from_x(x, varpi):
-    """(mu, nu) from x = |v|^(c-1) >= 0 (callers that already hold log|v| use this).
+def _mu_nu_lane(x, varpi, y, mu_sin):
+    if x >= varpi:
+        return 1.0, 1.0 / x  # Eq. (19)
+    if x == 0.0:
+        return 0.0, y  # limit sin(y x)/x -> y  (REVIEW §2.10)
+    return mu_sin, mu_sin / x  # Eq. (19)/(24)/(37)/(38): mu = sin(y x)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def mu_nu3(x, varpi):
+    """(mu, nu) of three channels (3-tuples) from x = |v|^(c-1) >= 0 (3-tuple).
 
     mu = sin(pi x / (2 varpi)) for x < varpi, else 1;  nu = mu / x, nu(0) = pi/(2 varpi).
     """
-    if x >= varpi:
-        return 1.0, 1.0 / x  # Eq. (19)
     y = 0.5 * math.pi / varpi
-    if x == 0.0:
-        return 0.0, y  # limit sin(y x)/x -> y  (REVIEW §2.10)
-    mu = math.sin(y * x)  # Eq. (19)/(24)/(37)/(38)
-    return mu, mu / x
+    m = sin3(y * x[0], y * x[1], y * x[2])  # one SIMD call (models.vmath)
+    a, b, c = (_mu_nu_lane(x[0], varpi, y, m[0]), _mu_nu_lane(x[1], varpi, y, m[1]),
+               _mu_nu_lane(x[2], varpi, y, m[2]))
+    return (a[0], b[0], c[0]), (a[1], b[1], c[1])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def mu_nu_from_x(x, varpi):
+    """One channel of :func:`mu_nu3` (callers that already hold |v|^(c-1))."""
+    mu, nu = mu_nu3((x, 0.0, 0.0), varpi)
+    return mu[0], nu[0]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

@@ -14,6 +14,7 @@ import numba
 import numpy as np
 
 from shipland.models.rotations import R_r, R_t, cross, matvec
+from shipland.models.vmath import cos3, sin3
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -27,8 +28,8 @@ def rotor_torque(T, C, D):
 def rotor_wrench(u, p):
     """Full rotor force f (body) and torque tau (body) of Eq. (3): returns (f, tau) tuples."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
-    sa, ca = np.sin(a_s), np.cos(a_s)
-    sb, cb = np.sin(b_s), np.cos(b_s)
+    sa, sb, _ = sin3(a_s, b_s, 0.0)
+    ca, cb, _ = cos3(a_s, b_s, 0.0)
     tau_m = rotor_torque(T_m, p.C_m, p.D_m)
     tau_t = rotor_torque(T_t, p.C_t, p.D_t)
     f = (T_m * sa,  # Eq. (3)
@@ -91,17 +92,19 @@ def tau_gamma_of(u, p):
 def f_Delta(u):
     """Force model error f_Delta = f - T_m e3 (body frame) [Eq. 185]."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
-    return (T_m * np.sin(a_s),  # Eq. (185)
-            -T_m * np.sin(b_s) + T_t,
-            T_m * (np.cos(a_s) * np.cos(b_s) - 1.0))
+    sa, sb, _ = sin3(a_s, b_s, 0.0)
+    ca, cb, _ = cos3(a_s, b_s, 0.0)
+    return (T_m * sa,  # Eq. (185)
+            -T_m * sb + T_t,
+            T_m * (ca * cb - 1.0))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def tau_Delta(u, p):
     """Torque model error tau_Delta = tau - tau_gamma [Eq. 190]."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
-    sa, ca = np.sin(a_s), np.cos(a_s)
-    sb, cb = np.sin(b_s), np.cos(b_s)
+    sa, sb, _ = sin3(a_s, b_s, 0.0)
+    ca, cb, _ = cos3(a_s, b_s, 0.0)
     tau_m = rotor_torque(T_m, p.C_m, p.D_m)
     tau_t = rotor_torque(T_t, p.C_t, p.D_t)
     return (tau_m * (sa - a_s) + T_m * p.h_m * (sb - b_s),  # Eq. (190)

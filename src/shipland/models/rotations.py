@@ -9,19 +9,22 @@ eta = [phi, theta, psi] (roll, pitch, yaw) for both eta_1 (helicopter) and eta_2
 
 Every function is pure and allocation-free: 3-vectors are tuples (or arrays) and
 3x3 matrices are tuples of three row tuples, so the 1 kHz loop never touches the heap.
-``as_array`` converts a matrix to numpy for Python callers.
+``as_array`` converts a matrix to numpy for Python callers. The sines and cosines of the
+three angles are one SIMD call each (``models.vmath``), shared by every matrix of the same
+angles in a compiled kernel.
 """
 
 import numba
 import numpy as np
 
+from shipland.models.vmath import cos3, sin3
+
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_t(eta):
     """Body -> inertial rotation R_t(eta) = Rz(psi) Ry(theta) Rx(phi)  [Sec. 3, R_t1/R_t2]."""
-    sf, cf = np.sin(eta[0]), np.cos(eta[0])
-    st, ct = np.sin(eta[1]), np.cos(eta[1])
-    sp, cp = np.sin(eta[2]), np.cos(eta[2])
+    sf, st, sp = sin3(eta[0], eta[1], eta[2])
+    cf, ct, cp = cos3(eta[0], eta[1], eta[2])
     return ((cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf),
             (sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf),
             (-st, ct * sf, ct * cf))
@@ -35,25 +38,25 @@ def R_r(eta):
     (= c_theta2/c_theta2) exactly as in R_r1, so one function serves both bodies.
     Test: tests/physics/test_rotations.py::test_R_r_matches_finite_difference.
     """
-    sf, cf = np.sin(eta[0]), np.cos(eta[0])
-    ct = np.cos(eta[1])
-    tt = np.sin(eta[1]) / ct
+    sf, st, _ = sin3(eta[0], eta[1], eta[2])
+    cf, ct, _ = cos3(eta[0], eta[1], eta[2])
+    tt = st / ct
     return ((1.0, sf * tt, cf * tt), (0.0, cf, -sf), (0.0, sf / ct, cf / ct))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_r_inv(eta):
     """Inverse Euler-rate matrix: Omega = R_r(eta)^-1 eta_dot."""
-    sf, cf = np.sin(eta[0]), np.cos(eta[0])
-    st, ct = np.sin(eta[1]), np.cos(eta[1])
+    sf, st, _ = sin3(eta[0], eta[1], eta[2])
+    cf, ct, _ = cos3(eta[0], eta[1], eta[2])
     return ((1.0, 0.0, -st), (0.0, cf, sf * ct), (0.0, -sf, cf * ct))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def R_r_dot(eta, eta_dot):
     """Time derivative of R_r along eta_dot: phi_dot dW/dphi + theta_dot dW/dtheta (REVIEW 2.8)."""
-    sf, cf = np.sin(eta[0]), np.cos(eta[0])
-    st, ct = np.sin(eta[1]), np.cos(eta[1])
+    sf, st, _ = sin3(eta[0], eta[1], eta[2])
+    cf, ct, _ = cos3(eta[0], eta[1], eta[2])
     tt = st / ct
     c2 = 1.0 / (ct * ct)
     fd, td = eta_dot[0], eta_dot[1]

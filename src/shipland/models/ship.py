@@ -15,6 +15,7 @@ import numba
 import numpy as np
 
 from shipland.models.rotations import R_r, R_t, matvec
+from shipland.models.vmath import sin3
 
 
 @dataclass(frozen=True)
@@ -70,12 +71,14 @@ def ship_accelerations(t, x2, p, i0=0):
     """
     u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
     d = ship_disturbance(t, p)
+    w = sin3(p.vartheta_1 * t + p.varrho_1, p.vartheta_2 * t + p.varrho_2,
+             p.vartheta_3 * t + p.varrho_3)  # one SIMD call (models.vmath)
     return (
         (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
         -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
-        p.zeta_1 * np.sin(p.vartheta_1 * t + p.varrho_1) + d[2],  # Eq. (6): heave
-        p.zeta_2 * np.sin(p.vartheta_2 * t + p.varrho_2) + d[3],  # Eq. (6): roll
-        p.zeta_3 * np.sin(p.vartheta_3 * t + p.varrho_3) + d[4],  # Eq. (6): pitch
+        p.zeta_1 * w[0] + d[2],  # Eq. (6): heave
+        p.zeta_2 * w[1] + d[3],  # Eq. (6): roll
+        p.zeta_3 * w[2] + d[4],  # Eq. (6): pitch
         ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
     )
 
@@ -88,9 +91,10 @@ def ship_disturbance(t, p):
             and p.d_s3 == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     ws = p.dship_omega * t
-    return (p.d_t1 * np.sin(ws + p.dship_phase_1), p.d_t2 * np.sin(ws + p.dship_phase_2),
-            p.d_t3 * np.sin(ws + p.dship_phase_3), p.d_s1 * np.sin(ws + p.dship_phase_4),
-            p.d_s2 * np.sin(ws + p.dship_phase_5), p.d_s3 * np.sin(ws + p.dship_phase_6))
+    a = sin3(ws + p.dship_phase_1, ws + p.dship_phase_2, ws + p.dship_phase_3)
+    b = sin3(ws + p.dship_phase_4, ws + p.dship_phase_5, ws + p.dship_phase_6)
+    return (p.d_t1 * a[0], p.d_t2 * a[1], p.d_t3 * a[2], p.d_s1 * b[0], p.d_s2 * b[1],
+            p.d_s3 * b[2])
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
