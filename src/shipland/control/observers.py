@@ -18,6 +18,12 @@ import numba
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def power_p_d_minus_1(x, sqrt_x, p_d):
+    """x^(p_d - 1) for x >= 0, given sqrt(x): exactly sqrt_x for the paper's p_d = 3/2."""
+    return sqrt_x if p_d == 1.5 else math.pow(x, p_d - 1.0)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
     """Euler step of the 3-vector observer (11)/(12)/(32); returns (z1_new, z2_new).
 
@@ -27,7 +33,8 @@ def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
     n2 = kap[0] * kap[0] + kap[1] * kap[1] + kap[2] * kap[2]
     if n2 > 0.0:
         nk = math.sqrt(n2)  # ||kappa||; the 1/2 and 1 powers are square roots, not exp/log
-        g1 = lambda_a / math.sqrt(nk) + lambda_b * math.pow(nk, p_d - 1.0)
+        r = math.sqrt(nk)
+        g1 = lambda_a / r + lambda_b * power_p_d_minus_1(nk, r, p_d)
         g2 = lambda_c / nk
     else:
         g1 = 0.0
@@ -52,7 +59,8 @@ def ftdo_scalar_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
     else:
         ak = abs(kap)
         # lambda_7 sig(kap, 1/2) + lambda_8 sig(kap, p_d) = kap (lambda_7 |kap|^-1/2 + lambda_8 |kap|^(p_d-1))
-        g1 = lambda_a / math.sqrt(ak) + lambda_b * math.pow(ak, p_d - 1.0)
+        r = math.sqrt(ak)
+        g1 = lambda_a / r + lambda_b * power_p_d_minus_1(ak, r, p_d)
         z1_dot = -g1 * kap + z2 + known  # Eq. (31), varsigma_5_dot
         z2_dot = -math.copysign(lambda_c, kap)  # Eq. (31), varsigma_6_dot = -lambda_9 sign(kappa_z)
     return z1 + h * z1_dot, z2 + h * z2_dot

@@ -2,7 +2,8 @@
 
 ``sin3(a, b, c)`` returns ``(sin a, sin b, sin c)``; likewise ``cos3``, ``exp3`` and
 ``log3``. Compiled, each is one call of libmvec's 4-wide AVX2 function (``_ZGVdN4v_sin``,
-...; the fourth lane is unused) where the machine has AVX2 and glibc's libmvec, else three
+...; the fourth lane is unused). A special argument (log of 0, a NaN) sends its lane to
+glibc's scalar function inside the call, so callers keep zeros away from ``log3`` where the machine has AVX2 and glibc's libmvec, else three
 scalar C-library calls. In Python (``backend="python"``) they are ``math`` functions.
 
 Why: a simulated step needs ~120 elementary-function values, and as scalar C-library
@@ -64,7 +65,7 @@ def _vector_intrinsic(symbol):
         def codegen(context, builder, signature, args):
             vty = ir.VectorType(ir.DoubleType(), 4)
             lane = [ir.Constant(ir.IntType(32), i) for i in range(4)]
-            v = ir.Constant(vty, [0.0] * 4)
+            v = ir.Constant(vty, [1.0] * 4)  # lane 3 unused: 1.0 is no special case (log 0 is)
             for i, x in enumerate(args):
                 v = builder.insert_element(v, x, lane[i])
             fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(vty, [vty]),
