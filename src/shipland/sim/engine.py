@@ -209,20 +209,24 @@ def state_event(x, p):
 
 
 def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
-             log, summary):
-    """Integrate one run; fills ``log`` (rows at log_every) and ``summary`` (N_S)."""
-    x = x0.copy()
-    xn = np.empty(N_X)
-    u = np.zeros(7)
-    w = np.zeros(6)
-    y = np.empty(N_Y)
+             log, summary, work, ybuf):
+    """Integrate one run; fills ``log`` (rows at log_every) and ``summary`` (N_S).
+
+    ``work`` (N_WORK, N_Y) and ``ybuf`` (delay + 1, N_Y) are scratch arrays from the batch
+    loop. Compiled without numba's runtime (``STEP_JIT``): the step loop allocates nothing
+    and its array views cost no reference counting.
+    """
+    x, xn, k1, k2, k3, k4, xs = (work[0, :N_X], work[1, :N_X], work[2, :N_X], work[3, :N_X],
+                                 work[4, :N_X], work[5, :N_X], work[6, :N_X])
+    y = work[7]
+    u, ua, u_c = work[8, :7], work[9, :7], work[10, :4]  # held, applied and controller inputs
+    w, rel, dtrue = work[11, :6], work[12, :12], work[13, :6]
+    for i in range(N_X):
+        x[i] = x0[i]
+    u[:] = 0.0
+    u_c[:] = 0.0
+    w[:] = 0.0
     delay = int(p.delay_steps)
-    ybuf = np.empty((delay + 1, N_Y))
-    rel = np.empty(12)
-    dtrue = np.empty(6)
-    ua = np.empty(7)
-    u_c = np.zeros(4)  # the controller's output [T_m, T_t, a_s, b_s]
-    k1, k2, k3, k4, xs = np.empty(N_X), np.empty(N_X), np.empty(N_X), np.empty(N_X), np.empty(N_X)
     summary[:] = np.nan
     summary[S_STATUS] = STATUS_RUNNING
     summary[S_PEAK_TM] = 0.0
@@ -257,7 +261,8 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
             for j in range(3):
                 summary[S_PEAK_TAU_X + j] = max(summary[S_PEAK_TAU_X + j], abs(c[C_TAU_G + j]))
         disturbance(t, p, turb, w)
-        ua[:] = u
+        for i in range(7):
+            ua[i] = u[i]
         apply_faults(t, ua, w, p)
         # -- logging -------------------------------------------------------------
         logging = log_every > 0 and k % log_every == 0 and n_log < log.shape[0]
@@ -322,12 +327,17 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
     return n_log
 
 
+N_WORK = 14  # rows of the per-run scratch array of _run_one
+
+
 def _run_batch(t0, X0, C, P, turb, noise, n_steps, h, ctrl_every, log_every,
                logs, summaries, n_logged):
     """Runs i = 0..n-1 of a batch, one after another; logs may have 0 rows (no logging)."""
+    work = np.empty((N_WORK, N_Y))
     for i in range(X0.shape[0]):
+        ybuf = np.empty((int(P[i].delay_steps) + 1, N_Y))
         n_logged[i] = run_one(t0, X0[i], C[i], P[i], turb[i], noise[i], n_steps, h,  # noqa: F821 (bound by specialise)
-                               ctrl_every, log_every, logs[i], summaries[i])
+                               ctrl_every, log_every, logs[i], summaries[i], work, ybuf)
 
 
 def make_rk4(f):
@@ -345,7 +355,7 @@ def make_rk4(f):
 rk4_plant = numba.njit(**STEP_JIT)(specialise(_rk4_step, f=plant_rhs))  # no NRT: see STEP_JIT
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 run_batch = numba.njit(**_JIT)(specialise(
-    _run_batch, run_one=numba.njit(**_JIT)(specialise(_run_one, control=builtin_control))))
+    _run_batch, run_one=numba.njit(**STEP_JIT)(specialise(_run_one, control=builtin_control))))
 _USER_KERNELS = {}
 
 
@@ -354,6 +364,7 @@ def batch_kernel(control=None):
     if control is None:
         return run_batch
     if control not in _USER_KERNELS:
+        # with numba's runtime: a user's controller may allocate (callees inherit the flag)
         one = numba.njit(nogil=True, error_model="numpy")(specialise(_run_one, control=control))
         _USER_KERNELS[control] = numba.njit(nogil=True, error_model="numpy")(specialise(_run_batch, run_one=one))
     return _USER_KERNELS[control]
