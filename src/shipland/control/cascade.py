@@ -126,7 +126,7 @@ def thrust_guard(Pi, p):
     """
     Pi_3 = max(Pi[2], p.guard_Pi13_min)
     h = np.sqrt(Pi[0] ** 2 + Pi[1] ** 2)
-    h_max = Pi_3 * np.tan(p.guard_tilt_max)
+    h_max = Pi_3 * p.tan_guard_tilt  # tan(guard_tilt_max)
     f = h_max / h if h > h_max else 1.0
     return Pi[0] * f, Pi[1] * f, Pi_3
 
@@ -193,7 +193,7 @@ def rpc_step(t, c, y, p, u, h):
         Pi1 = thrust_guard(Pi1, p)
     nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
     T_m = p.m * nP  # Eq. (20)
-    sp, cp = np.sin(p.psi_1d), np.cos(p.psi_1d)
+    sp, cp = p.sin_psi_1d, p.cos_psi_1d
     eta_d = (np.arcsin(clamp((Pi1[0] * sp - Pi1[1] * cp) / nP, -1.0, 1.0)),  # Eq. (20)
              np.arctan((Pi1[0] * cp + Pi1[1] * sp) / Pi1[2]),  # Eq. (20)
              p.psi_1d)

@@ -641,6 +641,9 @@ def pack_params(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
     r["flap_max"] = math.radians(c.limits.flap_max_deg)
     r["x_d"], r["y_d"], r["z_d"] = c.xi_d
     r["psi_1d"] = c.psi_1d
+    # constants of every control step, evaluated once (three C-library calls per step fewer)
+    r["tan_guard_tilt"] = math.tan(r["guard_tilt_max"])
+    r["sin_psi_1d"], r["cos_psi_1d"] = math.sin(c.psi_1d), math.cos(c.psi_1d)
     r["filter_literal"] = c.filter_reference == "literal"
     r["omega_n"], r["Lambda_f"], r["p_d"] = c.omega_n, c.Lambda, c.observer.p_d
     for i in range(8):

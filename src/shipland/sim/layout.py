@@ -22,7 +22,8 @@ _WIND = ["wind_base", "wind_c1", "wind_c2", "wind_c3", "wind_omega", "wind_force
     f"gust_dir_{i}" for i in range(6)] + ["turb_rate"]
 _CTRL = (["law", "ideal_outer_loop", "guard", "guard_Pi13_min", "guard_tilt_max",
           "limits", "T_m_min", "T_m_max", "T_t_min", "T_t_max", "flap_max",
-          "x_d", "y_d", "z_d", "psi_1d", "filter_literal", "omega_n", "Lambda_f", "p_d"]
+          "x_d", "y_d", "z_d", "psi_1d", "filter_literal", "omega_n", "Lambda_f", "p_d",
+          "tan_guard_tilt", "sin_psi_1d", "cos_psi_1d"]  # the last three: derived, per run
          + [f"alpha_{i}" for i in range(1, 9)] + [f"beta_{i}" for i in range(1, 9)]
          + [f"ea_{i}" for i in range(1, 9)] + [f"eb_{i}" for i in range(1, 9)]
          + [f"ec_{i}" for i in (1, 3, 5, 7)] + [f"varpi_{i}" for i in range(1, 5)]
