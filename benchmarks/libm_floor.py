@@ -1,14 +1,17 @@
 """The scalar-libm floor of one simulation step: how many distinct elementary-function
-values (sin, cos, exp, log, ...) a step needs, and what they cost on this machine.
+values (sin, cos, exp, log, ...) a step needs, and what they would cost as scalar calls.
 
 ``math_calls_per_step`` runs the kernel's pure-Python twin (``python_reference``) with
 ``np`` and ``math`` replaced by counting proxies and counts each distinct
 (function, argument) once, i.e. assuming perfect sharing of repeated evaluations (the
-compiled code shares most, not all). Python's ``**`` operator is not seen (the NTSM path
-of the benchmark does not use it; ``powers.sig`` of the other laws does).
-``libm_ns_per_call`` times the same mix of functions as independent calls in a compiled
-loop. Their product is a lower bound on the
-step time of any scalar implementation that calls the C math library.
+compiled code shares most, not all). The three-value SIMD functions of
+``shipland.models.vmath`` (``sin3``, ...) are counted as three values each, and their
+calls separately (``simd_calls_per_step``). Python's ``**`` operator is not seen (the NTSM
+path of the benchmark does not use it; ``powers.sig`` of the other laws does).
+``libm_ns_per_call`` times the same mix of functions as independent scalar calls in a
+compiled loop. Their product is the lower bound on the step time of any scalar
+implementation that calls the C math library; SIMD calls (several values per call) are
+how the engine gets below it.
 """
 
 import collections
@@ -20,6 +23,7 @@ import numpy as np
 
 FUNCS = ("sin", "cos", "tan", "exp", "log", "arcsin", "arctan", "asin", "atan", "pow")
 CANON = {"asin": "arcsin", "atan": "arctan"}
+VMATH = ("sin3", "cos3", "exp3", "log3")
 
 
 class _Counting:
@@ -32,25 +36,47 @@ class _Counting:
             return f
 
         def counted(*args):
-            key = (CANON.get(name, name),) + tuple(float(a) for a in args)
-            if key not in self._seen:
-                self._seen.add(key)
-                self._counts[key[0]] += 1
+            _count(self._counts, self._seen, CANON.get(name, name), args)
             return f(*args)
         return counted
 
 
+def _count(counts, seen, name, args):
+    key = (name,) + tuple(float(a) for a in args)
+    if key not in seen:
+        seen.add(key)
+        counts[name] += 1
+
+
+def _counting_vmath(f, counts, seen):
+    """A vmath three-value function that counts one (distinct) SIMD call and three values."""
+    name = f.__name__[:-1]
+
+    def counted(a, b, c):
+        _count(counts, seen, "simd_calls", (hash(name), a, b, c))  # distinct calls
+        for x in (a, b, c):
+            _count(counts, seen, name, (x,))
+        return f(a, b, c)
+    return counted
+
+
 def math_calls_per_step(scenario):
-    """Distinct elementary-function evaluations per RK4 step of ``scenario`` (dict by name)."""
+    """Distinct elementary-function values per RK4 step of ``scenario`` (dict by name),
+    plus ``simd_calls``: calls of the vmath SIMD functions per step."""
     import shipland.sim.simulate as S
+    from shipland.models import vmath
     from shipland.sim.engine import batch_kernel, python_reference
 
     counts, seen, twins = collections.Counter(), set(), {}
     ref = python_reference(batch_kernel(None), twins)
-    for f in twins.values():  # counting np/math in each twin's own copy of the globals
+    for f in twins.values():  # counting np/math/vmath in each twin's own copy of the globals
+        g = f.__globals__
         for mod in ("np", "math"):
-            if mod in f.__globals__:
-                f.__globals__[mod] = _Counting(f.__globals__[mod], counts, seen)
+            if mod in g:
+                g[mod] = _Counting(g[mod], counts, seen)
+        for name in VMATH:
+            if name in g:
+                g[name] = _counting_vmath(getattr(vmath, name), counts, seen)
     original = S.python_reference
     S.python_reference = lambda kernel: ref
     try:

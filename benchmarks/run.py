@@ -13,13 +13,15 @@ Keys:
 * ``compile_s``: time to compile every kernel from an empty cache (child process);
 * ``cached_start_s``: time for a fresh process to import and run a 0.01 s simulation
   with a warm cache;
-* ``libm_calls_per_step``: distinct elementary-function values (sin, cos, exp, log, ...)
-  one step needs (``libm_floor.py``); ``libm_ns_per_call``: their cost as independent C
-  math-library calls; ``libm_floor_run_s`` = calls x cost x steps, the lower bound of a
-  20 s run for any scalar code calling the C math library; ``floor_over_single`` is
-  libm_floor_run_s / single_run_s (1.0 would be at the floor; medians of interleaved
-  measurements; ``floor_over_single_best`` from the fastest of each); ``mc_limit_runs_per_s``
-  = cores / libm_floor_run_s.
+* ``elementary_values_per_step``: distinct elementary-function values (sin, cos, exp,
+  log, ...) one step needs (``libm_floor.py``); ``simd_calls_per_step``: how many distinct
+  three-value SIMD calls (``shipland.models.vmath``) compute most of them;
+  ``libm_ns_per_call``: the cost of one value as an independent scalar C math-library
+  call; ``scalar_libm_floor_run_s`` = values x cost x steps, the lower bound of a 20 s run
+  for any code computing them one scalar call each; ``floor_over_single`` is
+  scalar_libm_floor_run_s / single_run_s (above 1: faster than any scalar-libm code;
+  medians of interleaved measurements; ``floor_over_single_best`` from the fastest of
+  each); ``scalar_libm_mc_limit_runs_per_s`` = cores / scalar_libm_floor_run_s.
 Speed is never asserted in the test suite; docs/performance.md records these figures.
 """
 
@@ -65,11 +67,13 @@ def main():
     from libm_floor import libm_ns_per_call, math_calls_per_step
 
     from shipland.experiments.scenario import load_scenario
+    from shipland.models import vmath
     from shipland.sim.simulate import default_threads, simulate
 
     sc = load_scenario(SCENARIO, SETS)
     simulate(sc, log=False, threads=1)  # compile / load the cache
     calls = math_calls_per_step(load_scenario(SCENARIO, ["sim.duration=0.05" if args.quick else "sim.duration=0.3"]))
+    simd_calls = calls.pop("simd_calls", 0.0)
     n_calls = sum(calls.values())
     reps = 3 if args.quick else 7
     times, ns_calls = [], []
@@ -110,12 +114,14 @@ def main():
         "speedup_vs_numpy": numpy_per_sim_s * sc.sim.duration / single,
         "compile_s": run_c - run_w,
         "cached_start_s": load_w + run_w,
-        "libm_calls_per_step": n_calls,
+        "simd": vmath.SIMD,
+        "elementary_values_per_step": n_calls,
+        "simd_calls_per_step": simd_calls,
         "libm_ns_per_call": ns_call,
-        "libm_floor_run_s": floor,
+        "scalar_libm_floor_run_s": floor,
         "floor_over_single": floor / single,
         "floor_over_single_best": min(ns_calls) * n_calls * 1e-9 * sc.n_steps / min(times),
-        "mc_limit_runs_per_s": default_threads() / floor,
+        "scalar_libm_mc_limit_runs_per_s": default_threads() / floor,
     }
     print(json.dumps(out, indent=2))
 

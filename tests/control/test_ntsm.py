@@ -157,3 +157,18 @@ def test_adaptive_smc_closed_loop_enters_layer():
         k_hat += h * adaptive_smc_k_dot(s, gamma_k)
         e, v = e + h * v, v + h * (Pi + d)
     assert abs(v + c_lin * e) < phi and abs(e) < 0.1 and k_hat > d
+
+
+def test_three_channel_law_equals_three_one_channel_laws():
+    """ntsm_fixed_time3 (one SIMD call per power for three channels) gives each channel
+    exactly what the one-channel law gives it, zeros of e, v and s included."""
+    from shipland.control.ntsm import ntsm_fixed_time3
+
+    g = (1.2, 0.8, 2.0, 1.5, 9 / 5, 7 / 9, 9 / 7, 5 / 3, 5 / 9, 0.6)
+    rng = np.random.default_rng(7)
+    cases = [tuple(rng.normal(size=(4, 3))) for _ in range(20)]
+    cases.append((np.zeros(3), np.array([0.0, 0.3, 0.0]), np.ones(3), np.zeros(3)))
+    for e, v, F, d in cases:
+        Pi3, s3 = ntsm_fixed_time3(tuple(e), tuple(v), tuple(F), tuple(d), *g)
+        for i in range(3):
+            assert (Pi3[i], s3[i]) == ntsm_fixed_time(e[i], v[i], F[i], d[i], *g)
