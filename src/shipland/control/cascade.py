@@ -21,7 +21,8 @@ import numpy as np
 
 from shipland.control.command_filter import command_filter_step
 from shipland.control.ntsm import (adaptive_smc, adaptive_smc_k_dot, finite_time,
-                                   ntsm_fixed_time, ntsm_fixed_time3)
+                                   ntsm_fixed_time, ntsm_input3, ntsm_terms3,
+                                   ntsm_terms3x2)
 from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import ship_inertial_acceleration
@@ -93,17 +94,39 @@ def put3(a, i, v):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def law3(group, e, v, F, d_hat, k_hat, p, h):
+def _no_terms():
+    z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    z3 = (0.0, 0.0, 0.0)
+    return (z6, z6, z6), z3, z3
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def law_terms3x2(group, e, v, group2, e2, v2, p):
+    """The state-dependent terms of two loops' laws, computed together so that their SIMD
+    calls overlap (``ntsm_terms3x2``). Only the fixed-time law has such terms."""
+    if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
+        return ntsm_terms3x2(e, v, group_gains(group, p)[0], e2, v2, group_gains(group2, p)[0])
+    return _no_terms(), _no_terms()
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def law_terms3(group, e, v, p):
+    """The state-dependent terms of one loop's law (see :func:`law_terms3x2`)."""
+    if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
+        return ntsm_terms3(e, v, group_gains(group, p)[0])
+    return _no_terms()
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def law3(group, e, v, F, d_hat, k_hat, terms, p, h):
     """:func:`axis_law` on the three channels of a loop (3-tuples); returns (Pi, s, k_hat_new).
 
-    The fixed-time law runs the three channels together (``ntsm_fixed_time3``, SIMD).
-    Pure: the caller stores s and k_hat (numba 0.68 can drop array stores made inside a
-    function inlined into an inlined function).
+    The fixed-time law takes its terms from :func:`law_terms3x2` (``terms``). Pure: the
+    caller stores s and k_hat (numba 0.68 can drop array stores made inside a function
+    inlined into an inlined function).
     """
     if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
-        g = group_gains(group, p)[0]
-        Pi, s = ntsm_fixed_time3(e, v, F, d_hat, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7],
-                                 g[8], g[9])
+        Pi, s = ntsm_input3(v, F, d_hat, terms, group_gains(group, p)[0])
         return Pi, s, k_hat
     r0 = axis_law(group, e[0], v[0], F[0], d_hat[0], k_hat[0], p, h)
     r1 = axis_law(group, e[1], v[1], F[1], d_hat[1], k_hat[1], p, h)
@@ -186,7 +209,18 @@ def rpc_step(t, c, y, p, u, h):
     e = (y[Y_REL] - p.x_d, y[Y_REL + 1] - p.y_d, y[Y_REL + 2] - p.z_d)
     v = vec3(y, Y_REL + 3)
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), p, h)
+    # inner-loop errors against the filter output of the last sample (the "filtered"
+    # reference): known now, so both loops' law terms are computed together
+    if c[C_INIT] < 0.5:
+        put3(c, C_X1, (y[6], y[7], p.psi_1d))  # replaced by eta_d below, before any use
+        put3(c, C_X2, (0.0, 0.0, 0.0))
+    X1_k = vec3(c, C_X1)
+    X2_k = vec3(c, C_X2)
+    W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
+    meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
+    e2 = (eta1[0] - X1_k[0], eta1[1] - X1_k[1], eta1[2] - X1_k[2])
+    T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
+    Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p, h)
     put3(c, C_S, s1)
     put3(c, C_KHAT, k1)
     if p.guard > 0.5:
@@ -199,23 +233,21 @@ def rpc_step(t, c, y, p, u, h):
              p.psi_1d)
     # command filter, Eq. (10); its pre-step output is the reference of this sample
     if c[C_INIT] < 0.5:
-        put3(c, C_X1, eta_d)
-        put3(c, C_X2, (0.0, 0.0, 0.0))
-    X1_k = vec3(c, C_X1)
-    X2_k = vec3(c, C_X2)
+        X1_k = eta_d  # X1(0) = eta_1d(0), X2(0) = 0
     X1_n, X2_n, X2_dot = command_filter_step(X1_k, X2_k, eta_d, p.omega_n, p.Lambda_f, h)
     put3(c, C_X1, X1_n)
     put3(c, C_X2, X2_n)
     put3(c, C_X2_DOT, X2_dot)
-    ref = eta_d if p.filter_literal > 0.5 else X1_k
+    ref = X1_k
+    if p.filter_literal > 0.5 or c[C_INIT] < 0.5:  # the errors against this sample's reference
+        ref = eta_d if p.filter_literal > 0.5 else X1_k
+        e2 = (eta1[0] - ref[0], eta1[1] - ref[1], eta1[2] - ref[2])
+        T2 = law_terms3(GROUP_ATTITUDE, e2, meas2, p)
     # inner loop, Eq. (9): deta_ddot = F2 + Pi2 + d2
-    W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
     # DEVIATION: (9) prints -eta_ddot_1d (unknown) in F2; the command-filter estimate
     # hat(eta_ddot_1d) = X2_dot is meant (d2 = ... - eta_ddot_1d + hat(eta_ddot_1d)). Same test.
     F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
-    meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
-    e2 = (eta1[0] - ref[0], eta1[1] - ref[1], eta1[2] - ref[2])
-    Pi2, s2, k2 = law3(GROUP_ATTITUDE, e2, meas2, F2, vec3(c, C_Z4), vec3(c, C_KHAT + 3), p, h)
+    Pi2, s2, k2 = law3(GROUP_ATTITUDE, e2, meas2, F2, vec3(c, C_Z4), vec3(c, C_KHAT + 3), T2, p, h)
     put3(c, C_S + 3, s2)
     put3(c, C_KHAT + 3, k2)
     allocate(T_m, torque_from_Pi(Pi2, eta1, p), p, u)
@@ -258,8 +290,15 @@ def rac_step(t, c, y, p, u, h):
     F3 = -p.g - a2[2]  # Eq. (29)
     if c[C_INIT] < 0.5:
         c[C_Z5] = y[Y_REL + 5]
-    Pi3, c[C_S + 2], c[C_KHAT + 2] = axis_law(GROUP_ALTITUDE, y[Y_REL + 2], y[Y_REL + 5], F3,
-                                              c[C_Z6], c[C_KHAT + 2], p, h)
+    # the altitude channel (lane 0) and the relative attitude: law terms computed together
+    z3, vz3 = (y[Y_REL + 2], 0.0, 0.0), (y[Y_REL + 5], 0.0, 0.0)
+    rel_eta, rel_eta_dot = vec3(y, Y_REL + 6), vec3(y, Y_REL + 9)
+    T3, T4 = law_terms3x2(GROUP_ALTITUDE, z3, vz3, GROUP_REL_ATTITUDE, rel_eta, rel_eta_dot, p)
+    P3, s3, k3 = law3(GROUP_ALTITUDE, z3, vz3, (F3, 0.0, 0.0), (c[C_Z6], 0.0, 0.0),
+                      (c[C_KHAT + 2], 0.0, 0.0), T3, p, h)
+    Pi3 = P3[0]
+    c[C_S + 2] = s3[0]
+    c[C_KHAT + 2] = k3[0]
     c1 = cos3(eta1[0], eta1[1], eta1[2])  # the same SIMD call as R_r(eta1)'s
     ctc = c1[0] * c1[1]
     T_m = p.m * Pi3 / ctc  # Sec. 4.2: T_m = m Pi3 / (c_theta1 c_phi1)
@@ -270,11 +309,10 @@ def rac_step(t, c, y, p, u, h):
     s1 = matvec(R_r_dot(eta2, eta2_dot), Om2)
     s2 = matvec(W2, vec3(y, Y_ACC + 3))
     F4 = (Fa[0] - s1[0] - s2[0], Fa[1] - s1[1] - s2[1], Fa[2] - s1[2] - s2[2])  # Eq. (30)
-    rel_eta_dot = vec3(y, Y_REL + 9)
     if c[C_INIT] < 0.5:
         put3(c, C_Z7, rel_eta_dot)
-    Pi4, s4, k4 = law3(GROUP_REL_ATTITUDE, vec3(y, Y_REL + 6), rel_eta_dot, F4, vec3(c, C_Z8),
-                       vec3(c, C_KHAT + 3), p, h)
+    Pi4, s4, k4 = law3(GROUP_REL_ATTITUDE, rel_eta, rel_eta_dot, F4, vec3(c, C_Z8),
+                       vec3(c, C_KHAT + 3), T4, p, h)
     put3(c, C_S + 3, s4)
     put3(c, C_KHAT + 3, k4)
     allocate(T_m, torque_from_Pi(Pi4, eta1, p), p, u)

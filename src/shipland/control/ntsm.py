@@ -51,9 +51,13 @@ def _one(x):
 
 
 @numba.njit(**_INLINE)
-def reaching_law3(s, alpha_r, beta_r, r1, r2):
-    """G(s) = alpha_r sig(s, r1) + beta_r sig(s, r2) (bracket of (18), Lemma 1 form), per channel."""
-    ls = log3(_log_arg(s[0]), _log_arg(s[1]), _log_arg(s[2]))
+def _reaching_lane(s, p1, p2, alpha_r, beta_r):
+    return math.copysign(alpha_r * p1 + beta_r * p2, s) if s != 0.0 else 0.0
+
+
+@numba.njit(**_INLINE)
+def _reaching_from_log(s, ls, alpha_r, beta_r, r1, r2):
+    """G per channel from ls = log|s| (the exponentials of reaching_law3)."""
     p1 = exp3(r1 * ls[0], r1 * ls[1], r1 * ls[2])
     p2 = exp3(r2 * ls[0], r2 * ls[1], r2 * ls[2])
     return (_reaching_lane(s[0], p1[0], p2[0], alpha_r, beta_r),
@@ -62,8 +66,15 @@ def reaching_law3(s, alpha_r, beta_r, r1, r2):
 
 
 @numba.njit(**_INLINE)
-def _reaching_lane(s, p1, p2, alpha_r, beta_r):
-    return math.copysign(alpha_r * p1 + beta_r * p2, s) if s != 0.0 else 0.0
+def _abs_log3(x):
+    """log|x| per channel (0 where x = 0: the caller sets that power to 0)."""
+    return log3(_log_arg(x[0]), _log_arg(x[1]), _log_arg(x[2]))
+
+
+@numba.njit(**_INLINE)
+def reaching_law3(s, alpha_r, beta_r, r1, r2):
+    """G(s) = alpha_r sig(s, r1) + beta_r sig(s, r2) (bracket of (18), Lemma 1 form), per channel."""
+    return _reaching_from_log(s, _abs_log3(s), alpha_r, beta_r, r1, r2)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -81,24 +92,43 @@ def _surface_lane(e, v, e_ab, den, k_mc, x):
     return s, k, k_mc, sig_e, x, kv_cm1
 
 
+# The terms of (16) and (18) in stages of one or two SIMD calls each; two independent
+# groups of channels run stage by stage (ntsm_terms3x2), so the CPU overlaps their calls.
+
 @numba.njit(**_INLINE)
-def _surface_terms3(e, v, alpha_s, beta_s, a, b, c):
-    """Shared pieces of (16) per channel: (s, k, k^(-c), sig(e, a-b-1), x = |v|^(c-1), |k v|^(c-1))."""
+def _stage_powers(e, v, le, lv, a, b, c):
+    """(|e|^(a-b), |v|^(c-1)) per channel from le = log|e|, lv = log|v|."""
     ab = a - b
-    le = log3(_log_arg(e[0]), _log_arg(e[1]), _log_arg(e[2]))
-    lv = log3(_log_arg(v[0]), _log_arg(v[1]), _log_arg(v[2]))
     pe = exp3(ab * le[0], ab * le[1], ab * le[2])  # |e|^(a-b): even numerator, so k > 0 always
     px = exp3((c - 1.0) * lv[0], (c - 1.0) * lv[1], (c - 1.0) * lv[2])  # |v|^(c-1), the mu argument
-    e_ab = (pe[0] if e[0] != 0.0 else 0.0, pe[1] if e[1] != 0.0 else 0.0,
-            pe[2] if e[2] != 0.0 else 0.0)
-    x = (px[0] if v[0] != 0.0 else 0.0, px[1] if v[1] != 0.0 else 0.0,
-         px[2] if v[2] != 0.0 else 0.0)
+    return ((pe[0] if e[0] != 0.0 else 0.0, pe[1] if e[1] != 0.0 else 0.0,
+             pe[2] if e[2] != 0.0 else 0.0),
+            (px[0] if v[0] != 0.0 else 0.0, px[1] if v[1] != 0.0 else 0.0,
+             px[2] if v[2] != 0.0 else 0.0))
+
+
+@numba.njit(**_INLINE)
+def _stage_den(e_ab, alpha_s, beta_s):
+    """(den, log den) per channel, den = k^-1 = alpha |e|^(a-b) + beta."""
     den = (alpha_s * e_ab[0] + beta_s, alpha_s * e_ab[1] + beta_s, alpha_s * e_ab[2] + beta_s)
-    ld = log3(den[0], den[1], den[2])
+    return den, log3(den[0], den[1], den[2])
+
+
+@numba.njit(**_INLINE)
+def _stage_surface(e, v, e_ab, x, den, ld, c):
+    """Per channel (s, k, k^(-c), sig(e, a-b-1), x = |v|^(c-1), |k v|^(c-1))."""
     k_mc = exp3(c * ld[0], c * ld[1], c * ld[2])  # k^(-c)
     return (_surface_lane(e[0], v[0], e_ab[0], den[0], k_mc[0], x[0]),
             _surface_lane(e[1], v[1], e_ab[1], den[1], k_mc[1], x[1]),
             _surface_lane(e[2], v[2], e_ab[2], den[2], k_mc[2], x[2]))
+
+
+@numba.njit(**_INLINE)
+def _surface_terms3(e, v, alpha_s, beta_s, a, b, c):
+    """Shared pieces of (16) per channel: (s, k, k^(-c), sig(e, a-b-1), x = |v|^(c-1), |k v|^(c-1))."""
+    e_ab, x = _stage_powers(e, v, _abs_log3(e), _abs_log3(v), a, b, c)
+    den, ld = _stage_den(e_ab, alpha_s, beta_s)
+    return _stage_surface(e, v, e_ab, x, den, ld, c)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -120,6 +150,44 @@ def ntsm_s_dot(e, v, v_dot, alpha_s, beta_s, a, b, c):
 
 
 @numba.njit(**_INLINE)
+def _s_of(S):
+    return S[0][0], S[1][0], S[2][0]
+
+
+@numba.njit(**_INLINE)
+def _stage_nu(S, varpi):
+    """nu = mu |v|^(1-c) per channel, Eq. (19) times |v|^(1-c)."""
+    return mu_nu3((S[0][4], S[1][4], S[2][4]), varpi)[1]
+
+
+@numba.njit(**_INLINE)
+def ntsm_terms3(e, v, g):
+    """The state-dependent terms (S, nu, G) of the law for three channels with the gains
+    g = (alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi)."""
+    S = _surface_terms3(e, v, g[0], g[1], g[4], g[5], g[6])
+    s = _s_of(S)
+    return S, _stage_nu(S, g[9]), reaching_law3(s, g[2], g[3], g[7], g[8])
+
+
+@numba.njit(**_INLINE)
+def ntsm_terms3x2(e, v, g, e2, v2, g2):
+    """:func:`ntsm_terms3` of two independent groups, stage by stage (same values)."""
+    le, lv, le2, lv2 = _abs_log3(e), _abs_log3(v), _abs_log3(e2), _abs_log3(v2)
+    e_ab, x = _stage_powers(e, v, le, lv, g[4], g[5], g[6])
+    e_ab2, x2 = _stage_powers(e2, v2, le2, lv2, g2[4], g2[5], g2[6])
+    den, ld = _stage_den(e_ab, g[0], g[1])
+    den2, ld2 = _stage_den(e_ab2, g2[0], g2[1])
+    S = _stage_surface(e, v, e_ab, x, den, ld, g[6])
+    S2 = _stage_surface(e2, v2, e_ab2, x2, den2, ld2, g2[6])
+    s, s2 = _s_of(S), _s_of(S2)
+    ls, ls2 = _abs_log3(s), _abs_log3(s2)
+    nu, nu2 = _stage_nu(S, g[9]), _stage_nu(S2, g2[9])
+    G = _reaching_from_log(s, ls, g[2], g[3], g[7], g[8])
+    G2 = _reaching_from_log(s2, ls2, g2[2], g2[3], g2[7], g2[8])
+    return (S, nu, G), (S2, nu2, G2)
+
+
+@numba.njit(**_INLINE)
 def _law_lane(v, F, d_hat, S, nu, G, alpha_s, a, b, c):
     _, k, k_mc, sig_e, x, _ = S
     sig_v = v / x if v != 0.0 else 0.0  # sig(v, 2-c) = v |v|^(1-c)
@@ -130,6 +198,16 @@ def _law_lane(v, F, d_hat, S, nu, G, alpha_s, a, b, c):
     return -F - d_hat + alpha_s * (a - b) * k * sig_e * v * v - k_mc / c * (sig_v + nu * G)  # Eq. (18)
 
 
+@numba.njit(**_INLINE)
+def ntsm_input3(v, F, d_hat, terms, g):
+    """The law (18) per channel from its terms (:func:`ntsm_terms3`); returns (Pi, s)."""
+    S, nu, G = terms
+    al, a, b, c = g[0], g[4], g[5], g[6]
+    return (_law_lane(v[0], F[0], d_hat[0], S[0], nu[0], G[0], al, a, b, c),
+            _law_lane(v[1], F[1], d_hat[1], S[1], nu[1], G[1], al, a, b, c),
+            _law_lane(v[2], F[2], d_hat[2], S[2], nu[2], G[2], al, a, b, c)), _s_of(S)
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_fixed_time3(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi):
     """Fixed-time NTSM law (18)/(23)/(35)/(36) on three channels with common gains, corrected
@@ -138,13 +216,8 @@ def ntsm_fixed_time3(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, 
     Pi = -F - d_hat + alpha_s (a-b) k sig(e, a-b-1) v^2
          - (1/c) k^(-c) sig(v, 2-c) - (1/c) k^(-c) nu(v) G(s).
     """
-    S = _surface_terms3(e, v, alpha_s, beta_s, a, b, c)
-    s = (S[0][0], S[1][0], S[2][0])
-    _, nu = mu_nu3((S[0][4], S[1][4], S[2][4]), varpi)  # nu = mu |v|^(1-c), Eq. (19) times |v|^(1-c)
-    G = reaching_law3(s, alpha_r, beta_r, r1, r2)
-    return (_law_lane(v[0], F[0], d_hat[0], S[0], nu[0], G[0], alpha_s, a, b, c),
-            _law_lane(v[1], F[1], d_hat[1], S[1], nu[1], G[1], alpha_s, a, b, c),
-            _law_lane(v[2], F[2], d_hat[2], S[2], nu[2], G[2], alpha_s, a, b, c)), s
+    g = (alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi)
+    return ntsm_input3(v, F, d_hat, ntsm_terms3(e, v, g), g)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
