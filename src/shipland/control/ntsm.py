@@ -160,7 +160,7 @@ def _stage_nu(S, varpi):
     return mu_nu3((S[0][4], S[1][4], S[2][4]), varpi)[1]
 
 
-@numba.njit(**_INLINE)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_terms3(e, v, g):
     """The state-dependent terms (S, nu, G) of the law for three channels with the gains
     g = (alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi)."""
@@ -169,7 +169,7 @@ def ntsm_terms3(e, v, g):
     return S, _stage_nu(S, g[9]), reaching_law3(s, g[2], g[3], g[7], g[8])
 
 
-@numba.njit(**_INLINE)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def ntsm_terms3x2(e, v, g, e2, v2, g2):
     """:func:`ntsm_terms3` of two independent groups, stage by stage (same values)."""
     le, lv, le2, lv2 = _abs_log3(e), _abs_log3(v), _abs_log3(e2), _abs_log3(v2)
