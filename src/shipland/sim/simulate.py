@@ -7,6 +7,7 @@ disturbances. So run i is identical whatever the batch size, chunking or workers
 """
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -19,7 +20,7 @@ from shipland.sim.engine import batch_kernel, python_reference
 from shipland.sim.result import SimResult
 
 STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = range(5)
-_BLOCK = 4  # runs realised, then simulated, together in a worker thread
+_BLOCK = 2  # runs a worker thread realises, then simulates, at a time
 
 
 def run_seed(root_seed, run):
@@ -120,11 +121,19 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     if backend == "python":
         kernel = python_reference(kernel)
 
-    def work(lo, hi):
-        # Realise in small blocks inside the worker: the Python part (GIL) of one thread
-        # overlaps the compiled runs (no GIL) of the others.
-        for a in range(lo, hi, _BLOCK):
-            b = min(a + _BLOCK, hi)
+    blocks = iter(range(0, N, _BLOCK))
+    lock = threading.Lock()
+
+    def work():
+        # Workers take blocks of runs as they free up (runs end at different times), and
+        # realise them themselves: the Python part (GIL) of one thread overlaps the
+        # compiled runs (no GIL) of the others. Run i's result does not depend on who runs it.
+        while True:
+            with lock:
+                a = next(blocks, None)
+            if a is None:
+                return
+            b = min(a + _BLOCK, N)
             for i in range(a, b):
                 P[i], X0[i], turb[i], noise[i] = ((p0, x00, turb0, noise0) if i == 0
                                                   else realize(sc, runs[i], root_seed, base))
@@ -133,10 +142,10 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
 
     k = 1 if backend == "python" else min(N, threads or default_threads())  # GIL: no gain
     if k <= 1:
-        work(0, N)
+        work()
     else:
-        bounds = np.linspace(0, N, k + 1).astype(int)
         with ThreadPoolExecutor(k) as ex:
-            list(ex.map(lambda ab: work(*ab), zip(bounds[:-1], bounds[1:])))
+            for f in [ex.submit(work) for _ in range(k)]:
+                f.result()
     return SimResult(scenario=sc, runs=np.array(runs), root_seed=root_seed, summaries=summaries,
                      logs=logs, n_logged=n_logged, params=P, controller_state=C)
