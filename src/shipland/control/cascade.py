@@ -41,6 +41,10 @@ GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
 # (NRT): otherwise every call reference-counts its array arguments (c, y, u) with atomic
 # instructions, ~20 per simulated step (docs/performance.md).
 STEP_JIT = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
+# The controller and the RK4 step may also fuse a*b+c into one FMA and divide by
+# multiplying with a shared reciprocal ("contract", "arcp": results change in the last
+# bit, never by reassociation); ~7 % faster.
+FAST_JIT = dict(STEP_JIT, fastmath={"arcp", "contract"})
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -61,7 +65,7 @@ def group_gains(group, p):
              p.eb_8, p.varpi_4), (p.k_alpha_4, p.k_beta_4, p.asmc_c_4))
 
 
-@numba.njit(**STEP_JIT)
+@numba.njit(**FAST_JIT)
 def axis_law(group, e, v, F, d_hat, k_hat, p, h):
     """One channel of the sliding law selected by p.law; returns (Pi, s, k_hat_new).
 
@@ -197,7 +201,7 @@ def apply_limits(u, p, h, c):
         c[C_SAT] += h
 
 
-@numba.njit(**STEP_JIT)
+@numba.njit(**FAST_JIT)
 def rpc_step(t, c, y, p, u, h):
     """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
     # 3-vectors are read from y and c as values (vec3) and stored back (put3): an array
@@ -280,7 +284,7 @@ def rpc_step(t, c, y, p, u, h):
     put3(c, C_D_HAT_T, z4)
 
 
-@numba.njit(**STEP_JIT)
+@numba.njit(**FAST_JIT)
 def rac_step(t, c, y, p, u, h):
     """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
     a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
@@ -334,7 +338,7 @@ def rac_step(t, c, y, p, u, h):
     put3(c, C_D_HAT_F, (0.0, 0.0, c[C_Z6]))
 
 
-@numba.njit(**STEP_JIT)
+@numba.njit(**FAST_JIT)
 def hover_reached(y, c, p):
     """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7)."""
     r = Y_REL
@@ -346,7 +350,7 @@ def hover_reached(y, c, p):
     return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
 
 
-@numba.njit(**STEP_JIT)
+@numba.njit(**FAST_JIT)
 def open_loop_step(t, c, y, p, u, h):
     """Constant rotor inputs u_open (the hover trim by default; scenario hover-open-loop)."""
     u[0] = p.u_open_0
@@ -355,7 +359,7 @@ def open_loop_step(t, c, y, p, u, h):
     u[3] = p.u_open_3
 
 
-@numba.njit(**STEP_JIT)
+@numba.njit(**FAST_JIT)
 def builtin_control(t, c, y, p, u, h):
     """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC."""
     if p.law == LAW_OPEN_LOOP:

@@ -20,7 +20,7 @@ import numba
 import numpy as np
 from numba.core.registry import CPUDispatcher as Dispatcher
 
-from shipland.control.cascade import STEP_JIT, builtin_control
+from shipland.control.cascade import FAST_JIT, STEP_JIT, builtin_control
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind
 from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_state
@@ -352,7 +352,7 @@ def make_rk4(f):
     return step
 
 
-rk4_plant = numba.njit(**STEP_JIT)(specialise(_rk4_step, f=plant_rhs))  # no NRT: see STEP_JIT
+rk4_plant = numba.njit(**FAST_JIT)(specialise(_rk4_step, f=plant_rhs))  # no NRT: see STEP_JIT
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 run_batch = numba.njit(**_JIT)(specialise(
     _run_batch, run_one=numba.njit(**STEP_JIT)(specialise(_run_one, control=builtin_control))))
