@@ -24,19 +24,25 @@ def _configure_numba_cache():
     function it calls (in another file) changes; keying the folder by the source of
     every package that holds compiled code (models, disturbances, control, sim) makes a
     stale kernel impossible, while edits to the CLI, experiments or plotting keep the
-    cache. ``NUMBA_CACHE_DIR`` overrides this. Only the ``KEEP_CACHES`` most recently
-    used folders are kept; older ones (earlier source versions) are deleted.
+    cache. Kernels that call glibc's libmvec (``shipland.simd``) and scalar ones never share
+    a folder. ``NUMBA_CACHE_DIR`` overrides the location (with a ``simd``/``scalar``
+    subfolder). Only the ``KEEP_CACHES`` most recently used folders are kept; older ones
+    (earlier source versions) are deleted.
     """
     import numba
 
+    from shipland.simd import SIMD  # kernels that call libmvec go to their own folder
+
+    flavour = "simd" if SIMD else "scalar"
     if os.environ.get("NUMBA_CACHE_DIR"):
+        numba.config.CACHE_DIR = str(Path(os.environ["NUMBA_CACHE_DIR"]) / flavour)
         return
     h = hashlib.sha1()
     root = Path(__file__).parent
     for f in sorted(f for d in KERNEL_PACKAGES for f in (root / d).rglob("*.py")):
         h.update(f.relative_to(root).as_posix().encode())
         h.update(f.read_bytes())
-    h.update(os.environ.get("SHIPLAND_SIMD", "1").encode())  # models.vmath's choice
+    h.update(flavour.encode())
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     folder = base / "shipland" / "numba" / h.hexdigest()[:16]
     numba.config.CACHE_DIR = str(folder)

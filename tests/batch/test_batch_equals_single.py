@@ -60,6 +60,17 @@ def test_threads_do_not_matter(sc, batch):
     np.testing.assert_allclose(batch.controller_state, two.controller_state, rtol=0, atol=TOL)
 
 
+def test_dynamic_blocks_and_threads_do_not_matter(sc, batch):
+    """Seven runs on three threads: the workers take blocks of runs in whatever order they
+    free up, several blocks each, and a run ends at a different time in each block."""
+    seven = simulate(sc, n_runs=7, threads=3)
+    one = simulate(sc, n_runs=7, threads=1)
+    for i in range(7):
+        assert_same(one, seven, i, i)
+        if i < 4:
+            assert_same(batch, seven, i, i)
+
+
 def test_runs_subset_and_order(sc, batch):
     """runs=[3, 1] gives runs 3 and 1 of the batch, in that order."""
     sub = simulate(sc, runs=[3, 1], threads=2)

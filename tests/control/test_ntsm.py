@@ -172,3 +172,44 @@ def test_three_channel_law_equals_three_one_channel_laws():
         Pi3, s3 = ntsm_fixed_time3(tuple(e), tuple(v), tuple(F), tuple(d), *g)
         for i in range(3):
             assert (Pi3[i], s3[i]) == ntsm_fixed_time(e[i], v[i], F[i], d[i], *g)
+
+
+def _scalar_law_reference(e, v, F, d_hat, al, be, ar, br, a, b, c, r1, r2, vp):
+    """An independent plain-Python transcription of Eqs. (16)-(19) (corrected, REVIEW
+    §2.10), one channel at a time with math.pow: the compiled three-channel law must agree."""
+    e_ab = abs(e) ** (a - b)
+    k = 1.0 / (al * e_ab + be)
+    sig_e = e_ab / e if e != 0.0 else 0.0
+    x = abs(v) ** (c - 1.0)
+    s = e + math.copysign(abs(k * v) ** c, v)
+    y = 0.5 * math.pi / vp
+    nu = 1.0 / x if x >= vp else (y if x == 0.0 else math.sin(y * x) / x)
+    G = math.copysign(ar * abs(s) ** r1 + br * abs(s) ** r2, s) if s != 0.0 else 0.0
+    sig_v = v / x if v != 0.0 else 0.0
+    return -F - d_hat + al * (a - b) * k * sig_e * v * v - k ** (-c) / c * (sig_v + nu * G), s
+
+
+def test_three_channel_law_matches_an_independent_transcription():
+    from shipland.control.ntsm import ntsm_fixed_time3
+
+    g = (1.2, 0.8, 2.0, 1.5, 9 / 5, 7 / 9, 9 / 7, 5 / 3, 5 / 9, 0.6)
+    rng = np.random.default_rng(11)
+    for e, v, F, d in [tuple(rng.normal(size=(4, 3))) for _ in range(30)]:
+        Pi3, s3 = ntsm_fixed_time3(tuple(e), tuple(v), tuple(F), tuple(d), *g)
+        for i in range(3):
+            Pi, s = _scalar_law_reference(e[i], v[i], F[i], d[i], *g)
+            assert math.isclose(Pi3[i], Pi, rel_tol=1e-12, abs_tol=1e-12)
+            assert math.isclose(s3[i], s, rel_tol=1e-12, abs_tol=1e-12)
+
+
+def test_two_groups_together_equal_each_group_alone():
+    """ntsm_terms3x2 (the two loops' SIMD calls interleaved) gives exactly ntsm_terms3 twice."""
+    from shipland.control.ntsm import ntsm_terms3, ntsm_terms3x2
+
+    g1 = (1.2, 0.8, 2.0, 1.5, 9 / 5, 7 / 9, 9 / 7, 5 / 3, 5 / 9, 0.6)
+    g2 = (0.7, 1.9, 3.0, 0.5, 11 / 7, 5 / 9, 7 / 5, 7 / 5, 3 / 5, 1.1)
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        e1, v1, e2, v2 = (tuple(x) for x in rng.normal(size=(4, 3)))
+        a, b = ntsm_terms3x2(e1, v1, g1, e2, v2, g2)
+        assert a == ntsm_terms3(e1, v1, g1) and b == ntsm_terms3(e2, v2, g2)

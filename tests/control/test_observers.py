@@ -114,3 +114,13 @@ def test_gain_errors():
     assert len(errs) == 1 and "lambda_1" in errs[0] and "2" in errs[0] and "sqrt" in errs[0]
     errs = observer_gain_errors(3.0, 0.0, 4.0, 1.0, 1.0, names=("lambda_7", "lambda_8", "lambda_9"))
     assert [e.split()[0] for e in errs] == ["lambda_8", "lambda_9", "p_d"]
+
+
+def test_high_power_term_for_other_p_d():
+    """p_d = 3/2 takes the square root at hand; any other p_d the general power."""
+    la, lb, lc, _ = GAINS
+    for pd in (1.5, 1.7, 2.3):
+        for kap in (-2.0, 0.3):
+            z1, _ = ftdo_scalar_step(kap, 0.0, 0.0, 0.0, la, lb, lc, pd, 1.0)
+            g1 = la / math.sqrt(abs(kap)) + lb * abs(kap) ** (pd - 1.0)
+            assert math.isclose(z1, kap - g1 * kap, rel_tol=1e-14)

@@ -59,9 +59,38 @@ def test_lanes_are_independent(name):
     assert np.array_equal(lane0, lane2)
 
 
-def test_python_functions_are_the_math_functions():
-    assert vmath.sin3(0.1, 0.2, 0.3) == (math.sin(0.1), math.sin(0.2), math.sin(0.3))
-    assert vmath.log3(1.0, 2.0, 3.0) == (0.0, math.log(2.0), math.log(3.0))
+def test_python_functions_are_numpys():
+    """In Python (backend="python") they are numpy's: NaN for sin(inf), not an exception."""
+    assert vmath.sin3(0.1, 0.2, 0.3) == (np.sin(0.1), np.sin(0.2), np.sin(0.3))
+    with np.errstate(invalid="ignore"):
+        assert np.isnan(vmath.sin3(np.inf, 0.0, 0.0)[0])
+
+
+@pytest.mark.skipif(not vmath.SIMD, reason="no libmvec/AVX2 here: the scalar path is used")
+def test_compiled_code_calls_libmvec():
+    f = numba.njit(lambda a: vmath.sin3(a, 0.2, 0.3)[0] + vmath.log3(a, 2.0, 3.0)[1])
+    f(0.5)
+    ir = next(iter(f.inspect_llvm().values()))
+    assert "_ZGVdN4v_sin" in ir and "_ZGVdN4v_log" in ir
+
+
+def _cache_dir(env):
+    code = "import numba, shipland; print(numba.config.CACHE_DIR)"
+    return subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True,
+                          text=True).stdout.strip()
+
+
+def test_simd_and_scalar_kernels_never_share_a_cache(tmp_path):
+    """A kernel compiled to call libmvec must not be loaded by a process that does not
+    load libmvec (it would crash): the cache folder depends on the choice."""
+    base = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "SHIPLAND_SIMD")}
+    base["XDG_CACHE_HOME"] = str(tmp_path)
+    flavour = "simd" if vmath.SIMD else "scalar"
+    default_on, default_off = _cache_dir(base), _cache_dir(dict(base, SHIPLAND_SIMD="0"))
+    assert default_on.startswith(str(tmp_path)) and (default_on != default_off) == vmath.SIMD
+    explicit = dict(base, NUMBA_CACHE_DIR=str(tmp_path / "nc"))
+    assert _cache_dir(explicit) == str(tmp_path / "nc" / flavour)
+    assert _cache_dir(dict(explicit, SHIPLAND_SIMD="0")) == str(tmp_path / "nc" / "scalar")
 
 
 def test_simd_can_be_switched_off(tmp_path):

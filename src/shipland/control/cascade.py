@@ -214,7 +214,8 @@ def rpc_step(t, c, y, p, u, h):
     v = vec3(y, Y_REL + 3)
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
     # inner-loop errors against the filter output of the last sample (the "filtered"
-    # reference): known now, so both loops' law terms are computed together
+    # reference): known now, so both loops' law terms are computed together (the
+    # "literal" reference eta_d of this sample needs the outer law first)
     if c[C_INIT] < 0.5:
         put3(c, C_X1, (y[6], y[7], p.psi_1d))  # replaced by eta_d below, before any use
         put3(c, C_X2, (0.0, 0.0, 0.0))
@@ -223,7 +224,11 @@ def rpc_step(t, c, y, p, u, h):
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
     meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
     e2 = (eta1[0] - X1_k[0], eta1[1] - X1_k[1], eta1[2] - X1_k[2])
-    T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
+    if p.filter_literal > 0.5:
+        T1 = law_terms3(GROUP_POSITION, e, v, p)
+        T2 = T1  # computed below, after eta_d
+    else:
+        T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
     Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p, h)
     put3(c, C_S, s1)
     put3(c, C_KHAT, k1)

@@ -2,9 +2,11 @@
 
 ``sin3(a, b, c)`` returns ``(sin a, sin b, sin c)``; likewise ``cos3``, ``exp3`` and
 ``log3``. Compiled, each is one call of libmvec's 4-wide AVX2 function (``_ZGVdN4v_sin``,
-...; the fourth lane is unused). A special argument (log of 0, a NaN) sends its lane to
-glibc's scalar function inside the call, so callers keep zeros away from ``log3`` where the machine has AVX2 and glibc's libmvec, else three
-scalar C-library calls. In Python (``backend="python"``) they are ``math`` functions.
+...; the fourth lane is unused) where ``shipland.simd.SIMD`` says the machine allows it,
+else three scalar C-library calls. A special argument (log of 0, a NaN) sends its lane to
+glibc's scalar function inside the call, so callers keep zeros away from ``log3``. In
+Python (``backend="python"``) they are numpy's functions (NaN, not an exception, for
+sin(inf), as the compiled kernels give).
 
 Why: a simulated step needs ~120 elementary-function values, and as scalar C-library
 calls they were half the step time. One 4-wide call costs little more than one scalar
@@ -14,43 +16,19 @@ rotation, the three wave components, the three channels of a control loop.
 libmvec's results are within 4 ulp of the correctly rounded value (glibc's scalar ones
 within 1 ulp), so the compiled and the Python kernels agree to rounding, not bit for bit.
 Every run on a machine takes the same path, so results do not depend on batch size,
-threads or chunking. ``SHIPLAND_SIMD=0`` in the environment selects the scalar path (the
-numba cache is kept apart per choice, see ``shipland._configure_numba_cache``).
+threads or chunking. ``SHIPLAND_SIMD=0`` in the environment selects the scalar path; the
+numba cache is kept apart per choice (``shipland._configure_numba_cache``).
 """
 
-import ctypes.util
 import math
-import os
 
-import numba
+import numpy as np
 from numba import types
 from numba.extending import intrinsic, overload
 
-__all__ = ["SIMD", "sin3", "cos3", "exp3", "log3"]
+from shipland.simd import SIMD
 
-
-def _libmvec_available():
-    """True if SIMD is wanted, the CPU has AVX2 and FMA, and glibc's libmvec loads."""
-    if os.environ.get("SHIPLAND_SIMD", "1") == "0":
-        return False
-    try:
-        import llvmlite.binding as llvm
-
-        if numba.config.CPU_NAME not in (None, "host"):  # kernels built for another CPU
-            return False
-        flags = numba.config.ENABLE_AVX and llvm.get_host_cpu_features()
-        if not flags or not (flags.get("avx2") and flags.get("fma")):
-            return False
-        lib = ctypes.util.find_library("mvec")
-        if lib is None:
-            return False
-        llvm.load_library_permanently(lib)  # before any cached kernel that calls it is loaded
-        return True
-    except (OSError, RuntimeError):
-        return False
-
-
-SIMD = _libmvec_available()
+__all__ = ["SIMD", "cos3", "exp3", "log3", "sin3"]
 
 
 def _vector_intrinsic(symbol):
@@ -81,10 +59,11 @@ def _vector_intrinsic(symbol):
     return call
 
 
-def _define(name, scalar):
-    """The Python function ``name`` and its compiled overload (SIMD or scalar)."""
+def _define(name, scalar, python):
+    """The Python function ``name`` (numpy's ``python``) and its compiled overload (SIMD or
+    the C library's ``scalar``)."""
     def f(a, b, c):
-        return scalar(a), scalar(b), scalar(c)
+        return python(a), python(b), python(c)
 
     f.__name__ = f.__qualname__ = name
     f.__doc__ = f"({scalar.__name__}(a), {scalar.__name__}(b), {scalar.__name__}(c)); one SIMD call when compiled."
@@ -99,7 +78,7 @@ def _define(name, scalar):
     return f
 
 
-sin3 = _define("sin3", math.sin)
-cos3 = _define("cos3", math.cos)
-exp3 = _define("exp3", math.exp)
-log3 = _define("log3", math.log)
+sin3 = _define("sin3", math.sin, np.sin)
+cos3 = _define("cos3", math.cos, np.cos)
+exp3 = _define("exp3", math.exp, np.exp)
+log3 = _define("log3", math.log, np.log)
