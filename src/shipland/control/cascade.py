@@ -213,22 +213,21 @@ def rpc_step(t, c, y, p, u, h):
     e = (y[Y_REL] - p.x_d, y[Y_REL + 1] - p.y_d, y[Y_REL + 2] - p.z_d)
     v = vec3(y, Y_REL + 3)
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    # inner-loop errors against the filter output of the last sample (the "filtered"
-    # reference): known now, so both loops' law terms are computed together (the
-    # "literal" reference eta_d of this sample needs the outer law first)
-    if c[C_INIT] < 0.5:
-        put3(c, C_X1, (y[6], y[7], p.psi_1d))  # replaced by eta_d below, before any use
-        put3(c, C_X2, (0.0, 0.0, 0.0))
+    init = c[C_INIT] < 0.5
     X1_k = vec3(c, C_X1)
-    X2_k = vec3(c, C_X2)
+    X2_k = (0.0, 0.0, 0.0) if init else vec3(c, C_X2)  # X2(0) = 0
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
     meas2 = (eta1_dot[0] - X2_k[0], eta1_dot[1] - X2_k[1], eta1_dot[2] - X2_k[2])
+    # With the "filtered" reference the inner-loop errors are known now (the filter output
+    # of the last sample), so both loops' law terms are computed together; the "literal"
+    # reference eta_d, and X1(0) = eta_d(0), need the outer law first.
+    paired = p.filter_literal < 0.5 and not init
     e2 = (eta1[0] - X1_k[0], eta1[1] - X1_k[1], eta1[2] - X1_k[2])
-    if p.filter_literal > 0.5:
+    if paired:
+        T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
+    else:
         T1 = law_terms3(GROUP_POSITION, e, v, p)
         T2 = T1  # computed below, after eta_d
-    else:
-        T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
     Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p, h)
     put3(c, C_S, s1)
     put3(c, C_KHAT, k1)
@@ -241,15 +240,14 @@ def rpc_step(t, c, y, p, u, h):
              np.arctan((Pi1[0] * cp + Pi1[1] * sp) / Pi1[2]),  # Eq. (20)
              p.psi_1d)
     # command filter, Eq. (10); its pre-step output is the reference of this sample
-    if c[C_INIT] < 0.5:
-        X1_k = eta_d  # X1(0) = eta_1d(0), X2(0) = 0
+    if init:
+        X1_k = eta_d  # X1(0) = eta_1d(0)
     X1_n, X2_n, X2_dot = command_filter_step(X1_k, X2_k, eta_d, p.omega_n, p.Lambda_f, h)
     put3(c, C_X1, X1_n)
     put3(c, C_X2, X2_n)
     put3(c, C_X2_DOT, X2_dot)
-    ref = X1_k
-    if p.filter_literal > 0.5 or c[C_INIT] < 0.5:  # the errors against this sample's reference
-        ref = eta_d if p.filter_literal > 0.5 else X1_k
+    ref = eta_d if p.filter_literal > 0.5 else X1_k
+    if not paired:
         e2 = (eta1[0] - ref[0], eta1[1] - ref[1], eta1[2] - ref[2])
         T2 = law_terms3(GROUP_ATTITUDE, e2, meas2, p)
     # inner loop, Eq. (9): deta_ddot = F2 + Pi2 + d2

@@ -48,13 +48,6 @@ def mu_nu3(x, varpi):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def mu_nu_from_x(x, varpi):
-    """One channel of :func:`mu_nu3` (callers that already hold |v|^(c-1))."""
-    mu, nu = mu_nu3((x, 0.0, 0.0), varpi)
-    return mu[0], nu[0]
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def mu_nu(v, c, varpi):
     """(mu, nu) of Eq. (19)/(24)/(37)/(38) at velocity error v; c = q/p in (1, 2).
 
@@ -62,4 +55,5 @@ def mu_nu(v, c, varpi):
     values), so it is ``x = |v|^(c-1) >= 0``; a signed power here would flip the sign
     of the reaching law for v < 0 (REVIEW §0.2).
     """
-    return mu_nu_from_x(abs(v) ** (c - 1.0), varpi)
+    mu, nu = mu_nu3((abs(v) ** (c - 1.0), 0.0, 0.0), varpi)
+    return mu[0], nu[0]

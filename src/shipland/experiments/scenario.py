@@ -601,6 +601,14 @@ def to_state(sc, varrho):
     return x0.astype(float), zeta, vartheta
 
 
+def set_phases(r, varrho, ship_phases):
+    """The per-run phases of a parameter record: waves varrho_1..3 and ship disturbances."""
+    for i, ph in enumerate(varrho, start=1):
+        r[f"varrho_{i}"] = ph
+    for i, ph in enumerate(ship_phases, start=1):
+        r[f"dship_phase_{i}"] = ph
+
+
 def pack_params(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
     """The parameter record (``PARAM_DTYPE``) of a scenario for given wave phases."""
     from shipland.models.helicopter import hover_trim
@@ -613,13 +621,12 @@ def pack_params(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
     for name in ("m_11", "m_22", "m_33", "d_11", "d_22", "d_33", "T_x", "T_y", "T_z"):
         r[name] = getattr(s, name)
     sea = sc.sea_state()
-    for i, (z, th, ph) in enumerate(zip(sea.zeta(), sea.vartheta(), varrho), start=1):
-        r[f"zeta_{i}"], r[f"vartheta_{i}"], r[f"varrho_{i}"] = z, th, ph
+    for i, (z, th) in enumerate(zip(sea.zeta(), sea.vartheta()), start=1):
+        r[f"zeta_{i}"], r[f"vartheta_{i}"] = z, th
     for name, v in zip(("d_t1", "d_t2", "d_t3", "d_s1", "d_s2", "d_s3"), s.disturbance_amplitude):
         r[name] = v
     r["dship_omega"] = s.disturbance_omega
-    for i, ph in enumerate(ship_phases, start=1):
-        r[f"dship_phase_{i}"] = ph
+    set_phases(r, varrho, ship_phases)
     r["wind_base"] = w.steady
     r["wind_c1"], r["wind_c2"], r["wind_c3"] = w.cosine
     r["wind_omega"] = w.omega

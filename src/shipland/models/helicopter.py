@@ -25,11 +25,18 @@ def rotor_torque(T, C, D):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def flapping_trig(a_s, b_s):
+    """(sin a_s, cos a_s, sin b_s, cos b_s) of the flapping angles (two SIMD calls)."""
+    s = sin3(a_s, b_s, 0.0)
+    c = cos3(a_s, b_s, 0.0)
+    return s[0], c[0], s[1], c[1]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def rotor_wrench(u, p):
     """Full rotor force f (body) and torque tau (body) of Eq. (3): returns (f, tau) tuples."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
-    sa, sb, _ = sin3(a_s, b_s, 0.0)
-    ca, cb, _ = cos3(a_s, b_s, 0.0)
+    sa, ca, sb, cb = flapping_trig(a_s, b_s)
     tau_m = rotor_torque(T_m, p.C_m, p.D_m)
     tau_t = rotor_torque(T_t, p.C_t, p.D_t)
     f = (T_m * sa,  # Eq. (3)
@@ -92,8 +99,7 @@ def tau_gamma_of(u, p):
 def f_Delta(u):
     """Force model error f_Delta = f - T_m e3 (body frame) [Eq. 185]."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
-    sa, sb, _ = sin3(a_s, b_s, 0.0)
-    ca, cb, _ = cos3(a_s, b_s, 0.0)
+    sa, ca, sb, cb = flapping_trig(a_s, b_s)
     return (T_m * sa,  # Eq. (185)
             -T_m * sb + T_t,
             T_m * (ca * cb - 1.0))
@@ -103,8 +109,7 @@ def f_Delta(u):
 def tau_Delta(u, p):
     """Torque model error tau_Delta = tau - tau_gamma [Eq. 190]."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
-    sa, sb, _ = sin3(a_s, b_s, 0.0)
-    ca, cb, _ = cos3(a_s, b_s, 0.0)
+    sa, ca, sb, cb = flapping_trig(a_s, b_s)
     tau_m = rotor_torque(T_m, p.C_m, p.D_m)
     tau_t = rotor_torque(T_t, p.C_t, p.D_t)
     return (tau_m * (sa - a_s) + T_m * p.h_m * (sb - b_s),  # Eq. (190)

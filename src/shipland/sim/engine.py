@@ -219,12 +219,11 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
     x, xn, k1, k2, k3, k4, xs = (work[0, :N_X], work[1, :N_X], work[2, :N_X], work[3, :N_X],
                                  work[4, :N_X], work[5, :N_X], work[6, :N_X])
     y = work[7]
-    u, ua, u_c = work[8, :7], work[9, :7], work[10, :4]  # held, applied and controller inputs
-    w, rel, dtrue = work[11, :6], work[12, :12], work[13, :6]
+    u, ua = work[8, :7], work[9, :7]  # held and applied inputs
+    w, rel, dtrue = work[10, :6], work[11, :12], work[12, :6]
     for i in range(N_X):
         x[i] = x0[i]
     u[:] = 0.0
-    u_c[:] = 0.0
     w[:] = 0.0
     delay = int(p.delay_steps)
     summary[:] = np.nan
@@ -242,19 +241,15 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
         # -- digital controller (ZOH) --------------------------------------------
         if k % ctrl_every == 0:
             k_ctrl = k // ctrl_every
-            if delay == 0:
-                measure(t, x, p, noise, k_ctrl, y)
-            else:  # ring buffer of the last delay + 1 samples (row indices, no views)
-                measure(t, x, p, noise, k_ctrl, y)
+            measure(t, x, p, noise, k_ctrl, y)
+            if delay > 0:  # ring buffer of the last delay + 1 samples (row indices, no views)
                 r = k_ctrl % (delay + 1)
                 for i in range(N_Y):
                     ybuf[r, i] = y[i]
                 r = (k_ctrl - delay) % (delay + 1) if k_ctrl >= delay else 0
                 for i in range(N_Y):
                     y[i] = ybuf[r, i]
-            control(t, c, y, p, u_c, h * ctrl_every)  # noqa: F821 (bound by specialise)
-            for i in range(4):
-                u[i] = u_c[i]
+            control(t, c, y, p, u[:4], h * ctrl_every)  # noqa: F821 (bound by specialise)
             for i in range(3):
                 u[4 + i] = c[C_PI + i] if c[C_PHASE] == 0.0 else 0.0
             summary[S_PEAK_TM] = max(summary[S_PEAK_TM], abs(u[0]))
@@ -327,7 +322,7 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
     return n_log
 
 
-N_WORK = 14  # rows of the per-run scratch array of _run_one
+N_WORK = 13  # rows of the per-run scratch array of _run_one
 
 
 def _run_batch(t0, X0, C, P, turb, noise, n_steps, h, ctrl_every, log_every,
@@ -352,7 +347,7 @@ def make_rk4(f):
     return step
 
 
-rk4_plant = numba.njit(**FAST_JIT)(specialise(_rk4_step, f=plant_rhs))  # no NRT: see STEP_JIT
+rk4_plant = numba.njit(**FAST_JIT)(specialise(_rk4_step, f=plant_rhs))  # cascade.FAST_JIT
 _JIT = dict(cache=True, nogil=True, error_model="numpy")
 run_batch = numba.njit(**_JIT)(specialise(
     _run_batch, run_one=numba.njit(**STEP_JIT)(specialise(_run_one, control=builtin_control))))

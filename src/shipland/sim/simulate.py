@@ -13,7 +13,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from shipland.disturbances.turbulence import turbulence_realization
-from shipland.experiments.scenario import from_dict, is_validated, pack_params, to_state
+from shipland.experiments.scenario import from_dict, is_validated, pack_params, set_phases, to_state
 from shipland.experiments.schema import to_dict
 from shipland.sim import layout as L
 from shipland.sim.engine import batch_kernel, python_reference
@@ -39,10 +39,7 @@ def realize(sc, run, root_seed=None, base=None):
               else np.array(sc.ship.phases, dtype=float))
     ship_phases = streams[STREAM_SHIP].uniform(0.0, 2 * np.pi, 6)
     p = (pack_params(sc) if base is None else base).copy()
-    for i in range(3):
-        p[f"varrho_{i + 1}"] = varrho[i]
-    for i in range(6):
-        p[f"dship_phase_{i + 1}"] = ship_phases[i]
+    set_phases(p, varrho, ship_phases)
     x0 = to_state(sc, varrho)[0]
     d = sc.dispersion
     g = streams[STREAM_DISPERSION]
@@ -104,11 +101,14 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     root_seed = sc.sim.seed if root_seed is None else int(root_seed)
     N = len(runs)
     base = pack_params(sc)
-    p0, x00, turb0, noise0 = realize(sc, runs[0], root_seed, base) if N else (base, None, np.zeros((0, 6)), np.zeros((0, 9)))
+    # run 0 here: its input lengths (every run of a scenario has the same) size the arrays,
+    # and a bad input raises before any worker starts
+    first = realize(sc, runs[0], root_seed, base) if N else (base, None, np.zeros((0, 6)),
+                                                             np.zeros((0, 9)))
     P = np.zeros(N, dtype=L.PARAM_DTYPE).view(np.recarray)  # p.m in pure Python too
     X0 = np.zeros((N, L.N_X))
-    turb = np.zeros((N,) + turb0.shape)  # every run of a scenario has the same lengths
-    noise = np.zeros((N,) + noise0.shape)
+    turb = np.zeros((N,) + first[2].shape)
+    noise = np.zeros((N,) + first[3].shape)
     C = np.zeros((N, L.N_C))
     n_steps, h = sc.n_steps, sc.sim.dt
     log_every = sc.log_every if log else 0
@@ -135,7 +135,7 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
                 return
             b = min(a + _BLOCK, N)
             for i in range(a, b):
-                P[i], X0[i], turb[i], noise[i] = ((p0, x00, turb0, noise0) if i == 0
+                P[i], X0[i], turb[i], noise[i] = (first if i == 0
                                                   else realize(sc, runs[i], root_seed, base))
             kernel(0.0, X0[a:b], C[a:b], P[a:b], turb[a:b], noise[a:b], n_steps, h,
                    sc.ctrl_every, log_every, logs[a:b], summaries[a:b], n_logged[a:b])
