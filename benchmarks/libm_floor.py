@@ -5,7 +5,7 @@ values (sin, cos, exp, log, ...) a step needs, and what they would cost as scala
 ``np`` and ``math`` replaced by counting proxies and counts each distinct
 (function, argument) once, i.e. assuming perfect sharing of repeated evaluations (the
 compiled code shares most, not all). The three-value SIMD functions of
-``shipland.models.vmath`` (``sin3``, ...) are counted as three values each, and their
+``shipland.core.vmath`` (``sin3``, ...) are counted as three values each, and their
 calls separately (``simd_calls_per_step``). Python's ``**`` operator is not seen (the NTSM
 path of the benchmark does not use it; ``powers.sig`` of the other laws does).
 ``libm_ns_per_call`` times the same mix of functions as independent scalar calls in a
@@ -64,7 +64,7 @@ def math_calls_per_step(scenario):
     """Distinct elementary-function values per RK4 step of ``scenario`` (dict by name),
     plus ``simd_calls``: calls of the vmath SIMD functions per step."""
     import shipland.sim.simulate as S
-    from shipland.models import vmath
+    from shipland.core import vmath
     from shipland.sim.engine import batch_kernel, python_reference
 
     counts, seen, twins = collections.Counter(), set(), {}

@@ -15,7 +15,7 @@ Keys:
   with a warm cache;
 * ``elementary_values_per_step``: distinct elementary-function values (sin, cos, exp,
   log, ...) one step needs (``libm_floor.py``); ``simd_calls_per_step``: how many distinct
-  three-value SIMD calls (``shipland.models.vmath``) compute most of them;
+  three-value SIMD calls (``shipland.core.vmath``) compute most of them;
   ``libm_ns_per_call``: the cost of one value as an independent scalar C math-library
   call; ``scalar_libm_floor_run_s`` = values x cost x steps, the lower bound of a 20 s run
   for any code computing them one scalar call each; ``floor_over_single`` is
@@ -41,7 +41,7 @@ SETS = ["sim.duration=20"]
 CHILD = """
 import time, sys
 t0 = time.perf_counter()
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
 from shipland.sim.simulate import simulate
 sc = load_scenario({name!r}, {sets!r})
 t1 = time.perf_counter()
@@ -66,8 +66,8 @@ def main():
 
     from libm_floor import libm_ns_per_call, math_calls_per_step
 
-    from shipland.experiments.scenario import load_scenario
-    from shipland.models import vmath
+    from shipland.config.scenario import load_scenario
+    from shipland.core import vmath
     from shipland.sim.simulate import default_threads, simulate
 
     sc = load_scenario(SCENARIO, SETS)

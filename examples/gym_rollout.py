@@ -2,9 +2,8 @@
 
 Trains nothing: at every env step the library's controller (``builtin_control``: RPC
 approach, hover switch, RAC descent) samples the env's measurement and returns rotor
-inputs u = [T_m, T_t, a_s, b_s]; ``tau_gamma_of`` turns them into the env's action
-[T_m, tau_gamma] (Eq. 4), which the env allocates back to rotor inputs and applies to
-the truth plant. Prints the episode return and the final status.
+inputs u = [T_m, T_t, a_s, b_s], the env's action in its ``action="rotor"`` mode, which it
+applies to the truth plant. Prints the episode return and the final status.
 
     pip install 'shipland[rl]'
     python examples/gym_rollout.py                     # scenario "landing", seed 0
@@ -24,30 +23,29 @@ def rollout(scenario="landing", seed=0, overrides=(), control_period=None, quiet
     import gymnasium
 
     import shipland.envs  # noqa: F401 - registers ShipLanding-v0
+    from shipland.config.scenario import load_scenario
     from shipland.control.cascade import builtin_control
-    from shipland.experiments.scenario import load_scenario
-    from shipland.models.helicopter import tau_gamma_of
-    from shipland.sim import layout as L
+    from shipland.core import layout as L
+    from shipland.sim.records import pack_user
 
     sc = load_scenario(scenario, list(overrides))
     # the controller was designed for its own rate (scenario sim.control_rate_hz): step the env
     # at that period so the loop is the one `shipland run` simulates
     period = control_period or sc.ctrl_every * sc.sim.dt
-    env = gymnasium.make("ShipLanding-v0", scenario=sc, control_period=period)
+    env = gymnasium.make("ShipLanding-v0", scenario=sc, control_period=period, action="rotor")
     # root seed = seed, run 0: the same realisation as `shipland run SCENARIO --seed SEED`
     env.reset(seed=seed, options={"run": 0, "root_seed": seed})
     base = env.unwrapped
-    p = base.params[0]
-    c = np.zeros(L.N_C)  # the controller's whole state (observers, filter, phase)
-    u = np.zeros(4)
+    p = base.nominal  # the controller's model (never the truth)
+    user = pack_user(sc.control.user)
+    c = np.zeros(L.N_C)  # the controller's private state (observers, filter)
+    out = L.new_control_out()[0]  # its output: rotor inputs, phase, diagnostics
     total, steps, info = 0.0, 0, {}
     states = [base.state.copy()] if record else None
     t0 = time.perf_counter()
     while True:
-        builtin_control(base.t, c, base.measurement, p, u, base.control_period)
-        action = np.array((u[0],) + tuple(tau_gamma_of(u, p)), dtype=np.float32)
-        # (in the robust fidelity the controller's limited inputs lie inside action_space)
-        _, reward, terminated, truncated, info = env.step(action)
+        builtin_control(base.t, c, base.measurement, p, user, out)
+        _, reward, terminated, truncated, info = env.step(out.u.copy())  # rotor inputs
         total += reward
         steps += 1
         if record:

@@ -20,7 +20,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from shipland.experiments.schema import ScenarioError
+from shipland.config.schema import ScenarioError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
 
@@ -59,7 +59,7 @@ SetOpt = Annotated[Optional[list[str]], typer.Option(
 
 def parse_sets(items):
     """``--set`` strings -> (list of (keys, value), list of error lines)."""
-    from shipland.experiments.scenario import parse_override
+    from shipland.config.scenario import parse_override
 
     parsed, errors = [], []
     for item in items or ():
@@ -80,7 +80,7 @@ def load_cli_scenario(source, sets=None, seed=None):
 
     Raises ``ScenarioError`` listing every problem found (syntax and validation).
     """
-    from shipland.experiments.scenario import load_scenario
+    from shipland.config.scenario import load_scenario
 
     parsed, errors = parse_sets(sets)
     if seed is not None:
@@ -118,7 +118,7 @@ def note(text):
 @app.command("list")
 def list_cmd():
     """List the shipped scenarios with their one-line descriptions."""
-    from shipland.experiments.scenario import list_scenarios, load_scenario
+    from shipland.config.scenario import list_scenarios, load_scenario
 
     names = list_scenarios()
     width = max(map(len, names), default=0)
@@ -267,10 +267,13 @@ def montecarlo(
     out_dir = out if out is not None else Path("runs") / f"{sc.name}-mc-seed{root_seed}-n{runs}"
     check_out_dir(out_dir)
 
-    from shipland.experiments.montecarlo import run_montecarlo
+    from shipland.experiments.montecarlo import read_landings, run_montecarlo
+    from shipland.plotting.montecarlo import plot_landing_points
 
     s = run_montecarlo(sc, runs, root_seed, out_dir, chunk=chunk, scheduler=scheduler,
                        progress=not quiet)
+    plot_landing_points({sc.name: read_landings(out_dir)}, out_dir / "landing_points.png",
+                        title=f"{sc.name}: {runs} runs, seed {root_seed}")
     lo, hi = s["success_ci95"]
     rows = [("scenario", f"{s['scenario']}  (root seed {s['seed']}, {s['n_runs']} runs)"),
             ("success", f"{s['successes']}/{s['n_runs']} = {s['success_rate']:.4g} "
@@ -329,7 +332,10 @@ def compare(
     out_dir = out if out is not None else Path("runs") / f"{sc.name}-compare"
     check_out_dir(out_dir)
     note(f"comparing {', '.join(names)} on {sc.name} (seed {sc.sim.seed}, common random numbers) ...")
+    from shipland.plotting.compare import plot_comparison
+
     res = cmp.compare_study(sc, names, out_dir, distances)
+    written = res.written + plot_comparison(res, out_dir)
     echo(cmp.format_table(res.table))
     if res.initial_conditions:
         echo("")
@@ -337,7 +343,7 @@ def compare(
         for r in res.initial_conditions:
             echo(f"{r['controller']:<16} {r['initial_distance_m']:>8g} {r['settling_time_s']:>17.4g} "
                  f"{r['settling_time_10cm_s']:>12.4g}  {r['status']}")
-    echo(f"wrote {', '.join(str(p) for p in res.written)}")
+    echo(f"wrote {', '.join(str(p) for p in written)}")
 
 
 ResultDirArg = Annotated[Path, typer.Argument(
@@ -422,8 +428,11 @@ def reproduce(
     """Regenerate every figure (4-14), Table 3 (both conventions), the bounds and claims.md."""
     check_out_dir(out)
     from shipland.experiments.reproduce import reproduce as run_reproduce
+    from shipland.plotting.paper import paper_figures
 
-    d = run_reproduce(out, quick=quick, progress=not quiet)
+    rep = run_reproduce(out, quick=quick, progress=not quiet)
+    paper_figures(rep)
+    d = rep.out
     echo((d / "claims.md").read_text())
     echo(f"wrote {d}")
 

@@ -8,8 +8,8 @@ must equal four separate ``simulate(sc, runs=[i])`` and threads=1 must equal thr
 import numpy as np
 import pytest
 
-from shipland.experiments.scenario import load_scenario
-from shipland.sim import layout as L
+from shipland.config.scenario import load_scenario
+from shipland.core import layout as L
 from shipland.sim.simulate import simulate
 
 TOL = 1e-12
@@ -37,7 +37,7 @@ def assert_same(a, b, ia=0, ib=0):
 
 def test_runs_differ(batch):
     """The runs are really random (otherwise the equalities below prove nothing)."""
-    ph = np.array([[r["varrho_1"], r["varrho_2"], r["varrho_3"]] for r in batch.params])
+    ph = np.array([[r["varrho_1"], r["varrho_2"], r["varrho_3"]] for r in batch.truth])
     assert len(np.unique(ph[:, 0])) == 4
     d = batch.logs[:, :, L.L_W]                     # d_f_x carries the turbulence
     assert np.min(np.abs(d[0] - d[1]).max()) > 1e-3
@@ -50,7 +50,7 @@ def test_batch_equals_single(sc, batch, i):
     single = simulate(sc, runs=[i], threads=1)
     assert single.runs.tolist() == [i]
     assert_same(batch, single, i, 0)
-    np.testing.assert_array_equal(batch.params[i], single.params[0])
+    np.testing.assert_array_equal(batch.truth[i], single.truth[0])
 
 
 def test_threads_do_not_matter(sc, batch):

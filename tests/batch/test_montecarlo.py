@@ -27,7 +27,7 @@ from shipland.experiments.montecarlo import (
     MonteCarloError, read_landings,
     run_montecarlo, wilson_interval,
 )
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
 
 # Short Fig. 14 D1 descent (touchdown at about 1 s). Under the literal turbulence units
 # (rotational_scale 1) it mixes touchdowns and left_envelope runs, which makes the

@@ -9,7 +9,7 @@ xr = pytest.importorskip("xarray")
 
 from shipland.cli import main  # noqa: E402
 from shipland.plotting.animate import animate, frame_indices  # noqa: E402
-from shipland.sim import layout as L  # noqa: E402
+from shipland.core import layout as L  # noqa: E402
 
 
 def synthetic_dataset(duration=3.0, rate=100.0):
@@ -97,7 +97,7 @@ def test_cli_animate_rejects_a_dir_without_timeseries(tmp_path, capsys):
 
 
 def test_animates_a_simulated_run(tmp_path):
-    from shipland.experiments.scenario import load_scenario
+    from shipland.config.scenario import load_scenario
     from shipland.sim.simulate import simulate
 
     res = simulate(load_scenario("hover-open-loop", ["sim.duration=0.3"]), threads=1)

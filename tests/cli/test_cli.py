@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from shipland.cli import main
-from shipland.experiments.scenario import from_dict, list_scenarios, load_scenario
+from shipland.config.scenario import from_dict, list_scenarios, load_scenario
 
 
 def cli(capsys, *args):

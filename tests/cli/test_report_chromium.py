@@ -131,12 +131,14 @@ def check_static(report):
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
-    from shipland.experiments.scenario import load_scenario
+    from shipland.config.scenario import load_scenario
+    from shipland.experiments.metrics import run_summary
     from shipland.sim.io import save_run
     from shipland.sim.simulate import simulate
 
     d = tmp_path_factory.mktemp("report") / "landing"
-    save_run(simulate(load_scenario("landing", ["sim.duration=2"]), threads=1), d)
+    r = simulate(load_scenario("landing", ["sim.duration=2"]), threads=1)
+    save_run(r, d, run_summary(r))
     return d
 
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from shipland.control.cascade import thrust_guard
-from shipland.experiments.scenario import load_scenario, pack_params
+from shipland.config.scenario import load_scenario
+from shipland.sim.records import pack_nominal
 
-P = pack_params(load_scenario("rpc"))
+P = pack_nominal(load_scenario("rpc"))
 
 
 @pytest.mark.parametrize("Pi", [(30.0, -40.0, -14.5), (3.0, 1.0, 9.81), (0.0, 0.0, -1.0),

@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 from shipland.cli import main
+from shipland.control.cascade import C_KHAT
 from shipland.experiments import compare as cmp
 from shipland.experiments.metrics import errors
-from shipland.experiments.scenario import load_scenario
-from shipland.sim import layout as L
+from shipland.config.scenario import load_scenario
+from shipland.core import layout as L
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -78,7 +79,7 @@ def test_baselines_converge_in_the_closed_loop():
         assert np.abs(ep[last]).max() < (2e-2 if name == "adaptive-smc" else 5e-3), name
         assert np.abs(ea[last]).max() < 5e-3, name
         assert np.abs(ep[0]).max() > 4.0
-    k_hat = res["adaptive-smc"].controller_state[0, L.C_KHAT:L.C_KHAT + 6]
+    k_hat = res["adaptive-smc"].controller_state[0, C_KHAT:C_KHAT + 6]
     assert np.all(np.isfinite(k_hat)) and np.all(k_hat >= 0.0)
 
 

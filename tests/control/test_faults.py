@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from shipland.experiments.metrics import run_summary
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
 from shipland.sim.simulate import simulate
 
 

@@ -14,9 +14,8 @@ gymnasium = pytest.importorskip("gymnasium")
 import shipland.envs  # noqa: E402,F401 - registers ShipLanding-v0
 from shipland.control.cascade import builtin_control  # noqa: E402
 from shipland.envs import ShipLandingEnv  # noqa: E402
-from shipland.experiments.scenario import load_scenario  # noqa: E402
-from shipland.models.helicopter import tau_gamma_of  # noqa: E402
-from shipland.sim import layout as L  # noqa: E402
+from shipland.config.scenario import load_scenario  # noqa: E402
+from shipland.core import layout as L  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -49,8 +48,8 @@ def test_registered_and_spaces_are_physical():
 
 
 def hover_action(env):
-    p = env.unwrapped.params[0]
-    return np.array([p["m"] * p["g"], 0.0, 0.0, 0.0], dtype=np.float32)
+    p = env.unwrapped.nominal
+    return np.array([p.m * p.g, 0.0, 0.0, 0.0], dtype=np.float32)
 
 
 def roll(env, seed, n, options=None):
@@ -106,44 +105,77 @@ def test_ideal_outer_loop_is_refused():
 
 
 def builtin_rollout(env, options):
-    """The built-in controller through the env (as examples/gym_rollout.py)."""
+    """The built-in controller through the env (as examples/gym_rollout.py): rotor actions."""
+    from shipland.sim.records import pack_user
+
     env.reset(options=options)
-    p = env.params[0]
-    c, u = np.zeros(L.N_C), np.zeros(4)
+    user = pack_user(env.scenario.control.user)
+    c, out = np.zeros(L.N_C), L.new_control_out()[0]
     states, rewards = [env.state.copy()], []
     while True:
-        builtin_control(env.t, c, env.measurement, p, u, env.control_period)
-        action = np.array((u[0],) + tuple(tau_gamma_of(u, p)), dtype=np.float32)
-        _, r, terminated, truncated, info = env.step(action)
+        builtin_control(env.t, c, env.measurement, env.nominal, user, out)
+        _, r, terminated, truncated, info = env.step(out.u.copy())
         states.append(env.state.copy())
         rewards.append(r)
         if terminated or truncated:
             return np.array(states), rewards, info
 
 
-@pytest.mark.parametrize("name, overrides, tol", [("rac", [], 1e-6),
-                                                   ("rpc", ["sim.duration=1"], 1e-5)])
-def test_same_plant_as_simulate(name, overrides, tol):
-    """At the controller's own rate the env + built-in controller is `simulate`'s run
-    (up to the float32 action and allocation round trip)."""
+@pytest.mark.parametrize("name, overrides", [("rac", []), ("rpc", ["sim.duration=1"]),
+                                             ("landing", ["noise.position_std=0.01",
+                                                          "noise.delay=0.003",
+                                                          "dispersion.mass_pct=10"])])
+def test_same_plant_as_simulate(name, overrides):
+    """At the controller's own rate, the env stepped with the built-in controller's rotor
+    inputs is `simulate`'s run to 1e-12 over the whole episode (the same compiled plant
+    step, measurement, noise, delay and truth draws)."""
     from shipland.sim.simulate import simulate
 
-    sc = load_scenario(name, overrides)
-    env = ShipLandingEnv(sc, control_period=sc.ctrl_every * sc.sim.dt)
+    sc = load_scenario(name, overrides + ["sim.log_rate_hz=1000"])
+    env = ShipLandingEnv(sc, control_period=sc.ctrl_every * sc.sim.dt, action="rotor")
     states, rewards, info = builtin_rollout(env, {"run": 0, "root_seed": sc.sim.seed})
     res = simulate(sc, threads=1)
     n = res.n_logged[0]
-    k = np.arange(n) * sc.log_every // sc.ctrl_every
-    keep = k < len(states)
-    logged = res.logs[0, :n, L.L_X:L.L_X + L.N_X][keep]
-    assert np.abs(states[k[keep]] - logged).max() < tol
+    logged = res.logs[0, :n, L.L_X:L.L_X + L.N_X]
+    assert len(states) == n
+    assert np.abs(states - logged).max() <= 1e-12
     assert info["status"] == res.status()
+    assert info["truth"] == res.truth_draws()
     if res.status() == "touchdown":
         td = res.touchdown()
-        assert info["touchdown"]["time_s"] == pytest.approx(td["time_s"])
-        assert info["touchdown"]["radius"] == pytest.approx(td["radius"], abs=1e-6)
+        assert info["touchdown"]["time_s"] == pytest.approx(td["time_s"], abs=1e-12)
+        assert info["touchdown"]["radius"] == pytest.approx(td["radius"], abs=1e-12)
         assert info["success"] == res.success()
         assert rewards[-1] > 50.0 if res.success() else rewards[-1] < 1.0
+
+
+def test_normalized_actions_map_onto_the_wrench_bounds():
+    """action="normalized": [-1, 1] per component, -1/+1 = the physical wrench bounds; the
+    two action forms then give the same trajectory."""
+    from gymnasium.utils.env_checker import check_env
+
+    a = ShipLandingEnv("landing", ["sim.duration=0.2"], action="normalized")
+    b = ShipLandingEnv("landing", ["sim.duration=0.2"])
+    assert np.all(a.action_space.low == -1) and np.all(a.action_space.high == 1)
+    check_env(a, skip_render_check=True)
+    lo, hi = b.action_space.low.astype(float), b.action_space.high.astype(float)
+    hover = np.array([b.nominal.m * b.nominal.g, 0.0, 0.0, 0.0])
+    a.reset(options={"run": 1}), b.reset(options={"run": 1})
+    for _ in range(10):
+        a.step((2 * (hover - lo) / (hi - lo) - 1).astype(np.float32))
+        b.step(hover.astype(np.float32))
+    np.testing.assert_allclose(a.state, b.state, rtol=0, atol=1e-5)
+
+
+def test_rgb_array_render():
+    pytest.importorskip("matplotlib")
+    env = ShipLandingEnv("landing", ["sim.duration=1"], render_mode="rgb_array")
+    env.reset(seed=0)
+    img = env.render()
+    assert img.dtype == np.uint8 and img.ndim == 3 and img.shape[2] == 3
+    assert img.std() > 5  # something is drawn
+    with pytest.raises(ValueError, match="render_mode"):
+        ShipLandingEnv("landing", render_mode="human")
 
 
 def test_example_rolls_out_in_under_a_minute():

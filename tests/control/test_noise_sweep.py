@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from shipland.experiments.montecarlo import wilson_interval
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
 from shipland.sim.simulate import simulate
 
 N_RUNS = 20
@@ -82,7 +82,7 @@ def test_delay_shifts_the_controller_response(k):
 
 def test_delay_rule_round_trip():
     """The delay is applied in whole control samples (rounded), as documented."""
-    from shipland.experiments.scenario import pack_params
+    from shipland.sim.records import pack_truth
 
     sc = load_scenario("rpc", [f"sim.dt={DT}", f"sim.control_rate_hz={CTRL_HZ}", "noise.delay=0.006"])
-    assert int(pack_params(sc)["delay_steps"]) == 3
+    assert int(pack_truth(sc)["delay_steps"]) == 3

@@ -204,10 +204,10 @@ def test_three_channel_law_matches_an_independent_transcription():
 
 def test_two_groups_together_equal_each_group_alone():
     """ntsm_terms3x2 (the two loops' SIMD calls interleaved) gives exactly ntsm_terms3 twice."""
-    from shipland.control.ntsm import ntsm_terms3, ntsm_terms3x2
+    from shipland.control.ntsm import NTSMGains, ntsm_terms3, ntsm_terms3x2
 
-    g1 = (1.2, 0.8, 2.0, 1.5, 9 / 5, 7 / 9, 9 / 7, 5 / 3, 5 / 9, 0.6)
-    g2 = (0.7, 1.9, 3.0, 0.5, 11 / 7, 5 / 9, 7 / 5, 7 / 5, 3 / 5, 1.1)
+    g1 = NTSMGains(1.2, 0.8, 2.0, 1.5, 9 / 5, 7 / 9, 9 / 7, 5 / 3, 5 / 9, 0.6)
+    g2 = NTSMGains(0.7, 1.9, 3.0, 0.5, 11 / 7, 5 / 9, 7 / 5, 7 / 5, 3 / 5, 1.1)
     rng = np.random.default_rng(5)
     for _ in range(10):
         e1, v1, e2, v2 = (tuple(x) for x in rng.normal(size=(4, 3)))

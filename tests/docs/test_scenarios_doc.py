@@ -3,9 +3,9 @@
 import re
 from pathlib import Path
 
-from shipland.experiments.docgen import render
-from shipland.experiments.scenario import Scenario
-from shipland.experiments.schema import iter_fields
+from shipland.config.docgen import render
+from shipland.config.scenario import Scenario
+from shipland.config.schema import iter_fields
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "scenarios.md"
 
@@ -19,9 +19,9 @@ def test_every_key_documented_and_every_documented_key_exists():
 
 
 def _scenario_names():
-    from shipland.experiments.scenario import list_scenarios
+    from shipland.config.scenario import list_scenarios
     return list_scenarios()
 
 
 def test_doc_is_up_to_date():
-    assert DOC.read_text() == render(), "run: python -m shipland.experiments.docgen"
+    assert DOC.read_text() == render(), "run: python -m shipland.config.docgen"

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from numba.core.registry import CPUDispatcher
 
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
 from shipland.sim.engine import batch_kernel, python_reference, run_batch
 from shipland.sim.simulate import simulate
 
@@ -61,8 +61,8 @@ def test_python_reference_of_a_user_kernel_reaches_no_compiled_code():
         return sig(x, 0.5)
 
     @numba.njit
-    def user_step(t, c, y, p, u, h, law=helper):  # a compiled default argument, too
-        u[0] = law(1.0) * p.m * p.g
+    def user_step(t, c, y, p, user, out, law=helper):  # a compiled default argument, too
+        out.u[0] = law(1.0) * p.m * p.g
 
     funcs = _reachable(python_reference(batch_kernel(user_step)))
     assert {"user_step", "helper", "sig", "measure"} <= {f.__name__ for f in funcs}
@@ -79,10 +79,10 @@ def test_python_backend_runs_a_user_controller_uncompiled():
     samples = []
 
     @numba.njit(nogil=True)
-    def hover_step(t, c, y, p, u, h):
+    def hover_step(t, c, y, p, user, out):
         samples.append(t)  # plain Python (numba cannot compile this): proves nothing compiled
-        u[0] = p.m * p.g
-        u[1] = u[2] = u[3] = 0.0
+        out.u[0] = p.m * p.g
+        out.u[1] = out.u[2] = out.u[3] = 0.0
 
     sc = load_scenario("rpc", ["sim.duration=0.02", "sim.control_rate_hz=500"])
     simulate(sc, controller=hover_step, backend="python")

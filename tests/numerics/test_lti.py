@@ -33,7 +33,7 @@ def test_simulation_does_not_import_scipy_signal():
     import subprocess
     import sys
 
-    code = ("import sys; from shipland.experiments.scenario import load_scenario; "
+    code = ("import sys; from shipland.config.scenario import load_scenario; "
             "from shipland.sim.simulate import simulate; "
             "simulate(load_scenario('rpc', ['sim.duration=0.05'])); "
             "print('scipy.signal' in sys.modules)")

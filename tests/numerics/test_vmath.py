@@ -1,4 +1,4 @@
-"""Three-value SIMD elementary functions (``shipland.models.vmath``).
+"""Three-value SIMD elementary functions (``shipland.core.vmath``).
 
 Compiled, each is one libmvec call (when the machine has AVX2 and glibc's libmvec); it
 must agree with the C library's scalar function to a few ulp, keep every lane
@@ -14,7 +14,7 @@ import numba
 import numpy as np
 import pytest
 
-from shipland.models import vmath
+from shipland.core import vmath
 
 FUNCS = {"sin3": math.sin, "cos3": math.cos, "exp3": math.exp, "log3": math.log}
 
@@ -75,7 +75,7 @@ def test_compiled_code_calls_libmvec():
 
 
 def _cache_dir(env):
-    code = "import numba, shipland; print(numba.config.CACHE_DIR)"
+    code = "import numba, shipland.core.jit; print(numba.config.CACHE_DIR)"
     return subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True,
                           text=True).stdout.strip()
 
@@ -95,7 +95,7 @@ def test_simd_and_scalar_kernels_never_share_a_cache(tmp_path):
 
 def test_simd_can_be_switched_off(tmp_path):
     """SHIPLAND_SIMD=0: the scalar C library, bit for bit, in its own kernel cache."""
-    code = ("import math, numba\nfrom shipland.models import vmath\nassert not vmath.SIMD\n"
+    code = ("import math, numba\nfrom shipland.core import vmath\nassert not vmath.SIMD\n"
             "f = numba.njit(lambda a, b, c: vmath.cos3(a, b, c) + vmath.exp3(a, b, c))\n"
             "x = (0.3, 100.0, -2.5)\n"
             "assert f(*x) == tuple(math.cos(v) for v in x) + tuple(math.exp(v) for v in x)\n")

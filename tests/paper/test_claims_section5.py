@@ -3,7 +3,7 @@
 One test per claim; each docstring quotes the claim and where it is in the paper
 (/work/shared/paper/000_a94649d7c5f295b2.txt; REVIEW.md §8 numbers the claims). The
 numbers measured by these runs, and the claims that do not hold, are in docs/claims.md.
-Scenarios: src/shipland/experiments/scenarios/{paper-rpc,paper-rpc-ideal,rpc,rac,landing}.toml
+Scenarios: src/shipland/config/scenarios/{paper-rpc,paper-rpc-ideal,rpc,rac,landing}.toml
 (every setting that is not the paper's is explained in the TOML comments).
 """
 
@@ -14,8 +14,8 @@ import pytest
 
 from shipland.control.bounds import observer_bound, theorem2_bounds, theorem4_bounds
 from shipland.experiments.metrics import errors, run_summary
-from shipland.experiments.scenario import load_scenario
-from shipland.sim import layout as L
+from shipland.config.scenario import load_scenario
+from shipland.core import layout as L
 from shipland.sim.simulate import simulate
 
 pytestmark = pytest.mark.paper

@@ -10,7 +10,8 @@ printed equations, not against itself.
 import numpy as np
 import pytest
 
-from shipland.experiments.scenario import load_scenario, pack_params
+from shipland.config.scenario import load_scenario
+from shipland.sim.records import pack_truth
 from shipland.models.helicopter import (
     A_tau_tau_B, allocate, f_Delta, rotor_wrench, tau_Delta, tau_gamma_of,
 )
@@ -20,7 +21,7 @@ N = 200
 
 @pytest.fixture(scope="module")
 def p():
-    return pack_params(load_scenario("rpc"))
+    return pack_truth(load_scenario("rpc"))
 
 
 def random_inputs(rng, n=N):

@@ -17,8 +17,8 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from shipland.experiments.scenario import Scenario, from_dict, load_scenario
-from shipland.experiments.schema import ScenarioError, iter_fields, to_toml
+from shipland.config.scenario import Scenario, from_dict, load_scenario
+from shipland.config.schema import ScenarioError, iter_fields, to_toml
 from shipland.sim.simulate import simulate
 
 STATUSES = {"touchdown", "completed", "timeout", "diverged", "left_envelope"}

@@ -11,10 +11,10 @@ logged plant state with independently written rotations.
 import numpy as np
 import pytest
 
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
 from shipland.models.relative import reconstruct_ship, relative_Omega, relative_state
 from shipland.models.rotations import R_r
-from shipland.sim import layout as L
+from shipland.core import layout as L
 from shipland.sim.simulate import simulate
 
 DT = 1e-3
@@ -126,7 +126,7 @@ def test_R_r_used_for_both_bodies(run):
 def test_paper_rac_initial_condition_reading():
     """Sec. 5.2 initial state (scenario paper-rac): angles listed as [psi, theta, phi], ship
     attitude in degrees (REVIEW 7, docs/frames.md); relative state = 0.5 m above the deck."""
-    from shipland.experiments.scenario import to_state
+    from shipland.config.scenario import to_state
 
     sc = load_scenario("paper-rac", ["ship.initial_rates=\"zero\""])
     x0 = to_state(sc, np.zeros(3))[0]

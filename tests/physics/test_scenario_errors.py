@@ -5,8 +5,8 @@ Overrides go through ``load_scenario(name, overrides)`` exactly as ``--set`` doe
 
 import pytest
 
-from shipland.experiments.scenario import load_scenario
-from shipland.experiments.schema import ScenarioError
+from shipland.config.scenario import load_scenario
+from shipland.config.schema import ScenarioError
 
 
 def errors_of(overrides, name="rpc"):

@@ -12,7 +12,8 @@ import numba
 import numpy as np
 import pytest
 
-from shipland.experiments.scenario import load_scenario, pack_params, to_state
+from shipland.config.scenario import load_scenario, to_state
+from shipland.sim.records import pack_truth
 from shipland.models.ship import ship_rhs
 from shipland.sim.engine import make_rk4
 
@@ -59,7 +60,7 @@ def ship_case(sea="2", rates="consistent", thrust=True, extra=()):
         over += ["ship.T_x=0.0", "ship.T_y=0.0"]
     sc = load_scenario("rpc", over)
     varrho = np.array(PHASES)
-    return pack_params(sc, varrho), to_state(sc, varrho)[0][12:24].copy()
+    return pack_truth(sc, varrho), to_state(sc, varrho)[0][12:24].copy()
 
 
 def run(p, x0, T):

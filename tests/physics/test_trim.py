@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
-from shipland.experiments.scenario import load_scenario, pack_params
+from shipland.config.scenario import load_scenario
+from shipland.sim.records import pack_truth
 from shipland.models.helicopter import helicopter_rhs, hover_trim
 from shipland.models.rotations import R_t, as_array
 
@@ -51,7 +52,7 @@ def reference_trim():
 
 @pytest.fixture(scope="module")
 def p():
-    return pack_params(load_scenario("rpc"))
+    return pack_truth(load_scenario("rpc"))
 
 
 @pytest.fixture(scope="module")

@@ -1,95 +1,100 @@
 """The landing controllers: RPC (Sec. 4.1), RAC (Sec. 4.2) and the dual-phase mission.
 
-A controller is a compiled function ``control_step(t, c, y, p, u)``:
+The built-in controller follows the engine's controller contract (docs/controllers.md)::
+
+    builtin_control(t, c, y, p, user, out)
 
 * ``t``  time [s];
-* ``c``  the controller's whole state (float64, layout ``shipland.sim.layout.C_*``),
-  updated in place: observers, command filter, phase, diagnostics. Nothing is
-  hidden elsewhere, so the engine can log and restart it;
+* ``c``  the controller's private state (float64, slots ``C_*`` below, zero at the start
+  of a run): observers, command filter, adaptive gains. The engine never reads it;
 * ``y``  the measurement (42): plant state x (24), ship body accelerations (6) and the
-  relative state [xi, V, eta, eta_dot] (12) (``layout.Y_*``);
-* ``p``  the frozen parameter record (``PARAM_DTYPE``);
-* ``u``  output: rotor inputs [T_m, T_t, a_s, b_s] (4).
+  relative state [xi, V, eta, eta_dot] (12) (``core.layout.Y_*``);
+* ``p``  the nominal record (``sim.records.NOMINAL_DTYPE``): the model the controller is
+  designed with, its gains and its sample period ``p.T_s``; never the truth;
+* ``user`` the ``[control.user]`` gains record (unused by the built-in laws);
+* ``out`` the declared output (``core.layout.CONTROL_OUT_DTYPE``): rotor inputs, the
+  designed Pi_1, phase, touchdown arming, saturation and named diagnostics. It persists
+  between calls (the engine resets it only at the start of a run), so the mission phase
+  is kept there.
 
-Per-axis sliding laws (fixed-time NTSM, finite-time, adaptive SMC) are chosen by
-``p.law``; the cascade (observers, command filter, thrust/attitude extraction,
-allocation) is shared, so every law sees the same plant and disturbances.
+The sliding law (fixed-time NTSM, finite-time, adaptive SMC) is chosen by ``p.law``; the
+cascade (observers, command filter, thrust/attitude extraction, allocation) is shared,
+so every law sees the same plant and disturbances.
 """
 
 import numba
 import numpy as np
 
 from shipland.control.command_filter import command_filter_step
-from shipland.control.ntsm import (adaptive_smc, adaptive_smc_k_dot, finite_time,
-                                   ntsm_fixed_time, ntsm_input3, ntsm_terms3,
-                                   ntsm_terms3x2)
+from shipland.control.ntsm import (LawTerms, NTSMGains, Surface, adaptive_smc, adaptive_smc_k_dot,
+                                   finite_time, ntsm_input3, ntsm_terms3, ntsm_terms3x2)
 from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
+from shipland.core.jit import FAST, INLINE
+from shipland.core.layout import (LAW_FIXED_TIME, LAW_FINITE_TIME, LAW_OPEN_LOOP,
+                                  MISSION_APPROACH, MISSION_DESCENT, PHASE_APPROACH,
+                                  PHASE_DESCENT, SWITCH_HOVER, Y_ACC, Y_REL)
+from shipland.core.vmath import cos3
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import ship_inertial_acceleration
 from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matvec
-from shipland.models.vmath import cos3
-from shipland.sim.layout import (
-    C_D_HAT_F, C_D_HAT_T, C_ETA_D, C_INIT, C_KHAT, C_PHASE, C_PI, C_S, C_SAT, C_T_SWITCH,
-    C_TAU_G, C_X1, C_X2, C_Z1, C_Z2, C_Z3, C_Z4, C_Z5, C_Z6, C_Z7, C_Z8, LAW_ASMC,
-    LAW_FINITE_TIME, LAW_OPEN_LOOP, MISSION_APPROACH, MISSION_DESCENT,
-    SWITCH_HOVER, C_X2_DOT, Y_ACC, Y_REL,
-)
+
+# --- private state c of the built-in controller -------------------------------------------
+C_INIT = 0           # 1 once the observers/filter have been initialised
+C_Z1 = 1             # observer (11): z1 (3), z2 = d_hat_1 (3)
+C_Z2 = 4
+C_Z3 = 7             # observer (12): z3 (3), z4 = d_hat_2 (3)
+C_Z4 = 10
+C_X1 = 13            # command filter (10): X1 (3), X2 (3), X2_dot = hat(eta_ddot_1d) (3)
+C_X2 = 16
+C_X2_DOT = 19
+C_Z5 = 22            # RAC observer (31): varsigma_5, varsigma_6 = d_hat_3
+C_Z6 = 23
+C_Z7 = 24            # RAC observer (32): varsigma_7 (3), varsigma_8 = d_hat_4 (3)
+C_Z8 = 27
+C_KHAT = 30          # adaptive SMC gains (6: x, y, z, phi, theta, psi)
+C_REF = 36           # attitude reference of the last sample (3): the hover criterion
+N_C_BUILTIN = 39
 
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
 
-# The controller steps allocate no arrays, so they are compiled without numba's runtime
-# (NRT): otherwise every call reference-counts its array arguments (c, y, u) with atomic
-# instructions, ~20 per simulated step (docs/performance.md).
-STEP_JIT = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
-# The controller and the RK4 step may also fuse a*b+c into one FMA and divide by
-# multiplying with a shared reciprocal ("contract", "arcp": results change in the last
-# bit, never by reassociation); ~7 % faster.
-FAST_JIT = dict(STEP_JIT, fastmath={"arcp", "contract"})
 
-
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def group_gains(group, p):
-    """The fixed-time gains (alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi) and the
-    comparators' (k_alpha, k_beta, c_lin) of a channel group: RPC position 1/2, RPC attitude
-    3/4, RAC altitude 5/6, RAC attitude 7/8."""
+    """The fixed-time gains (NTSMGains) and the comparators' (k_alpha, k_beta, c_lin) of a
+    channel group: RPC position 1/2, RPC attitude 3/4, RAC altitude 5/6, RAC attitude 7/8."""
     if group == GROUP_POSITION:
-        return ((p.alpha_1, p.beta_1, p.alpha_2, p.beta_2, p.ea_1, p.eb_1, p.ec_1, p.ea_2,
-                 p.eb_2, p.varpi_1), (p.k_alpha_1, p.k_beta_1, p.asmc_c_1))
+        return (NTSMGains(p.alpha_1, p.beta_1, p.alpha_2, p.beta_2, p.ea_1, p.eb_1, p.ec_1,
+                          p.ea_2, p.eb_2, p.varpi_1), (p.k_alpha_1, p.k_beta_1, p.asmc_c_1))
     if group == GROUP_ATTITUDE:
-        return ((p.alpha_3, p.beta_3, p.alpha_4, p.beta_4, p.ea_3, p.eb_3, p.ec_3, p.ea_4,
-                 p.eb_4, p.varpi_2), (p.k_alpha_2, p.k_beta_2, p.asmc_c_2))
+        return (NTSMGains(p.alpha_3, p.beta_3, p.alpha_4, p.beta_4, p.ea_3, p.eb_3, p.ec_3,
+                          p.ea_4, p.eb_4, p.varpi_2), (p.k_alpha_2, p.k_beta_2, p.asmc_c_2))
     if group == GROUP_ALTITUDE:
-        return ((p.alpha_5, p.beta_5, p.alpha_6, p.beta_6, p.ea_5, p.eb_5, p.ec_5, p.ea_6,
-                 p.eb_6, p.varpi_3), (p.k_alpha_3, p.k_beta_3, p.asmc_c_3))
-    return ((p.alpha_7, p.beta_7, p.alpha_8, p.beta_8, p.ea_7, p.eb_7, p.ec_7, p.ea_8,
-             p.eb_8, p.varpi_4), (p.k_alpha_4, p.k_beta_4, p.asmc_c_4))
+        return (NTSMGains(p.alpha_5, p.beta_5, p.alpha_6, p.beta_6, p.ea_5, p.eb_5, p.ec_5,
+                          p.ea_6, p.eb_6, p.varpi_3), (p.k_alpha_3, p.k_beta_3, p.asmc_c_3))
+    return (NTSMGains(p.alpha_7, p.beta_7, p.alpha_8, p.beta_8, p.ea_7, p.eb_7, p.ec_7,
+                      p.ea_8, p.eb_8, p.varpi_4), (p.k_alpha_4, p.k_beta_4, p.asmc_c_4))
 
 
-@numba.njit(**FAST_JIT)
-def axis_law(group, e, v, F, d_hat, k_hat, p, h):
-    """One channel of the sliding law selected by p.law; returns (Pi, s, k_hat_new).
-
-    ``group`` picks the gain set (:func:`group_gains`); ``k_hat`` is the channel's
-    adaptive gain (adaptive SMC only, returned unchanged by the other laws).
-    """
-    g, (k_al, k_be, c_lin) = group_gains(group, p)
+@numba.njit(**FAST)
+def comparator_law(group, e, v, F, d_hat, k_hat, p):
+    """One channel of a comparator law (finite-time or adaptive SMC, ``p.law``); returns
+    (Pi, s, k_hat_new). ``k_hat`` is the channel's adaptive gain (adaptive SMC only)."""
+    k_al, k_be, c_lin = group_gains(group, p)[1]
     if p.law == LAW_FINITE_TIME:
         Pi, s = finite_time(e, v, F, d_hat, k_al, k_be, p.ft_gamma, p.ft_rho)
         return Pi, s, k_hat
-    if p.law == LAW_ASMC:
-        Pi, s = adaptive_smc(e, v, F, d_hat * p.asmc_use_d_hat, c_lin, k_hat, p.asmc_phi)
-        return Pi, s, k_hat + h * adaptive_smc_k_dot(s, p.asmc_gamma_k)
-    Pi, s = ntsm_fixed_time(e, v, F, d_hat, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9])
-    return Pi, s, k_hat
+    d_ff = d_hat if p.asmc_use_d_hat else 0.0
+    Pi, s = adaptive_smc(e, v, F, d_ff, c_lin, k_hat, p.asmc_phi)
+    return Pi, s, k_hat + p.T_s * adaptive_smc_k_dot(s, p.asmc_gamma_k)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def vec3(a, i):
     """(a[i], a[i+1], a[i+2]): a 3-vector of an array as a value (no view, no refcount)."""
     return a[i], a[i + 1], a[i + 2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def put3(a, i, v):
     """a[i:i+3] = v."""
     a[i] = v[0]
@@ -97,53 +102,61 @@ def put3(a, i, v):
     a[i + 2] = v[2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
+def set3(a, v):
+    """a[0:3] = v (a 3-element field of the output record)."""
+    a[0] = v[0]
+    a[1] = v[1]
+    a[2] = v[2]
+
+
+@numba.njit(**INLINE)
 def _no_terms():
-    z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    z3 = (0.0, 0.0, 0.0)
-    return (z6, z6, z6), z3, z3
+    """The law terms of a comparator law: none (zeros typed like the fixed-time terms)."""
+    z = Surface(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return LawTerms((z, z, z), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def law_terms3x2(group, e, v, group2, e2, v2, p):
-    """The state-dependent terms of two loops' laws, computed together so that their SIMD
-    calls overlap (``ntsm_terms3x2``). Only the fixed-time law has such terms."""
-    if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
+    """The state-dependent terms of two loops' fixed-time laws, computed together so that
+    their SIMD calls overlap (``ntsm_terms3x2``); placeholders for a comparator law."""
+    if p.law == LAW_FIXED_TIME:
         return ntsm_terms3x2(e, v, group_gains(group, p)[0], e2, v2, group_gains(group2, p)[0])
     return _no_terms(), _no_terms()
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def law_terms3(group, e, v, p):
-    """The state-dependent terms of one loop's law (see :func:`law_terms3x2`)."""
-    if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
+    """The state-dependent terms of one loop's fixed-time law (see :func:`law_terms3x2`)."""
+    if p.law == LAW_FIXED_TIME:
         return ntsm_terms3(e, v, group_gains(group, p)[0])
     return _no_terms()
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def law3(group, e, v, F, d_hat, k_hat, terms, p, h):
-    """:func:`axis_law` on the three channels of a loop (3-tuples); returns (Pi, s, k_hat_new).
+@numba.njit(**INLINE)
+def law3(group, e, v, F, d_hat, k_hat, terms, p):
+    """The loop's law on its three channels (3-tuples); returns (Pi, s, k_hat_new).
 
-    The fixed-time law takes its terms from :func:`law_terms3x2` (``terms``). Pure: the
-    caller stores s and k_hat (numba 0.68 can drop array stores made inside a function
-    inlined into an inlined function).
+    The fixed-time law takes its terms from :func:`law_terms3x2`; the comparators work per
+    channel. Pure: the caller stores s and k_hat (numba 0.68 can drop array stores made
+    inside a function inlined into an inlined function).
     """
-    if p.law != LAW_FINITE_TIME and p.law != LAW_ASMC:
+    if p.law == LAW_FIXED_TIME:
         Pi, s = ntsm_input3(v, F, d_hat, terms, group_gains(group, p)[0])
         return Pi, s, k_hat
-    r0 = axis_law(group, e[0], v[0], F[0], d_hat[0], k_hat[0], p, h)
-    r1 = axis_law(group, e[1], v[1], F[1], d_hat[1], k_hat[1], p, h)
-    r2 = axis_law(group, e[2], v[2], F[2], d_hat[2], k_hat[2], p, h)
+    r0 = comparator_law(group, e[0], v[0], F[0], d_hat[0], k_hat[0], p)
+    r1 = comparator_law(group, e[1], v[1], F[1], d_hat[1], k_hat[1], p)
+    r2 = comparator_law(group, e[2], v[2], F[2], d_hat[2], k_hat[2], p)
     return (r0[0], r1[0], r2[0]), (r0[1], r1[1], r2[1]), (r0[2], r1[2], r2[2])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def clamp(x, lo, hi):
     return min(max(x, lo), hi)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def thrust_guard(Pi, p):
     """Thrust-vector guard of the robust mode: Pi_13 >= floor and tilt <= max (REVIEW 2.11).
 
@@ -158,7 +171,7 @@ def thrust_guard(Pi, p):
     return Pi[0] * f, Pi[1] * f, Pi_3
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def attitude_terms(eta, Omega, p):
     """(R_r(eta), eta_dot, R_r_dot Omega - R_r I^-1 (Omega x I Omega)): common part of F2, F4."""
     W = R_r(eta)
@@ -173,39 +186,40 @@ def attitude_terms(eta, Omega, p):
     return W, eta_dot, (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def torque_from_Pi(Pi, eta, p):
     """tau_gamma = I R_r^-1 Pi  (Sec. 4.1 after Eq. 23, Sec. 4.2)."""
     o = matvec(R_r_inv(eta), Pi)
     return p.I_x * o[0], p.I_y * o[1], p.I_z * o[2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def Pi_from_torque(tau, W, p):
     """Pi = R_r I^-1 tau_gamma (the realised attitude input, used by the observers)."""
     return matvec(W, (tau[0] / p.I_x, tau[1] / p.I_y, tau[2] / p.I_z))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def apply_limits(u, p, h, c):
-    """Actuator limits of the robust mode (thrust, tail thrust, flapping)."""
-    if p.limits < 0.5:
-        return
+@numba.njit(**INLINE)
+def apply_limits(u, p):
+    """Actuator limits of the robust mode (thrust, tail thrust, flapping), in place on u[:4];
+    returns whether any input was clipped."""
+    if not p.limits:
+        return False
     sat = False
     for i, lo, hi in ((0, p.T_m_min, p.T_m_max), (1, p.T_t_min, p.T_t_max),
                       (2, -p.flap_max, p.flap_max), (3, -p.flap_max, p.flap_max)):
         v = clamp(u[i], lo, hi)
         sat = sat or v != u[i]
         u[i] = v
-    if sat:
-        c[C_SAT] += h
+    return sat
 
 
-@numba.njit(**FAST_JIT)
-def rpc_step(t, c, y, p, u, h):
+@numba.njit(**FAST)
+def rpc_step(t, c, y, p, out):
     """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
     # 3-vectors are read from y and c as values (vec3) and stored back (put3): an array
     # slice would cost two atomic reference-count updates per use in the step loop.
+    h = p.T_s
     a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
     eta1 = vec3(y, 6)
     Om1 = vec3(y, 9)
@@ -213,7 +227,7 @@ def rpc_step(t, c, y, p, u, h):
     e = (y[Y_REL] - p.x_d, y[Y_REL + 1] - p.y_d, y[Y_REL + 2] - p.z_d)
     v = vec3(y, Y_REL + 3)
     F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    init = c[C_INIT] < 0.5
+    init = c[C_INIT] == 0.0
     X1_k = vec3(c, C_X1)
     X2_k = (0.0, 0.0, 0.0) if init else vec3(c, C_X2)  # X2(0) = 0
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
@@ -221,17 +235,16 @@ def rpc_step(t, c, y, p, u, h):
     # With the "filtered" reference the inner-loop errors are known now (the filter output
     # of the last sample), so both loops' law terms are computed together; the "literal"
     # reference eta_d, and X1(0) = eta_d(0), need the outer law first.
-    paired = p.filter_literal < 0.5 and not init
+    paired = not p.filter_literal and not init
     e2 = (eta1[0] - X1_k[0], eta1[1] - X1_k[1], eta1[2] - X1_k[2])
     if paired:
         T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
     else:
         T1 = law_terms3(GROUP_POSITION, e, v, p)
         T2 = T1  # computed below, after eta_d
-    Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p, h)
-    put3(c, C_S, s1)
+    Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p)
     put3(c, C_KHAT, k1)
-    if p.guard > 0.5:
+    if p.guard:
         Pi1 = thrust_guard(Pi1, p)
     nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
     T_m = p.m * nP  # Eq. (20)
@@ -246,7 +259,7 @@ def rpc_step(t, c, y, p, u, h):
     put3(c, C_X1, X1_n)
     put3(c, C_X2, X2_n)
     put3(c, C_X2_DOT, X2_dot)
-    ref = eta_d if p.filter_literal > 0.5 else X1_k
+    ref = eta_d if p.filter_literal else X1_k
     if not paired:
         e2 = (eta1[0] - ref[0], eta1[1] - ref[1], eta1[2] - ref[2])
         T2 = law_terms3(GROUP_ATTITUDE, e2, meas2, p)
@@ -254,23 +267,22 @@ def rpc_step(t, c, y, p, u, h):
     # DEVIATION: (9) prints -eta_ddot_1d (unknown) in F2; the command-filter estimate
     # hat(eta_ddot_1d) = X2_dot is meant (d2 = ... - eta_ddot_1d + hat(eta_ddot_1d)). Same test.
     F2 = (Fa[0] - X2_dot[0], Fa[1] - X2_dot[1], Fa[2] - X2_dot[2])  # Eq. (9): F2 has -hat(eta_ddot_1d)
-    Pi2, s2, k2 = law3(GROUP_ATTITUDE, e2, meas2, F2, vec3(c, C_Z4), vec3(c, C_KHAT + 3), T2, p, h)
-    put3(c, C_S + 3, s2)
+    Pi2, s2, k2 = law3(GROUP_ATTITUDE, e2, meas2, F2, vec3(c, C_Z4), vec3(c, C_KHAT + 3), T2, p)
     put3(c, C_KHAT + 3, k2)
+    u = out.u
     allocate(T_m, torque_from_Pi(Pi2, eta1, p), p, u)
-    apply_limits(u, p, h, c)
+    out.saturated = apply_limits(u, p)
     # observers (11), (12) with the realised inputs
-    if p.ideal_outer_loop > 0.5:
+    if p.ideal_outer_loop:
         thrust = Pi1
     else:
         R1 = R_t(eta1)
         thrust = (u[0] / p.m * R1[0][2], u[0] / p.m * R1[1][2], u[0] / p.m * R1[2][2])
     known1 = (F1[0] + thrust[0], F1[1] + thrust[1], F1[2] + thrust[2])
-    if c[C_INIT] < 0.5:
+    if init:
         put3(c, C_Z1, v)
         put3(c, C_Z3, meas2)
-    tau_real = tau_gamma_of(u, p)
-    Pi2_real = Pi_from_torque(tau_real, W, p)
+    Pi2_real = Pi_from_torque(tau_gamma_of(u, p), W, p)
     known2 = (F2[0] + Pi2_real[0], F2[1] + Pi2_real[1], F2[2] + Pi2_real[2])
     z1, z2 = ftdo_vector_step(vec3(c, C_Z1), vec3(c, C_Z2), v, known1,
                               p.lambda_1, p.lambda_2, p.lambda_3, p.p_d, h)  # Eq. (11)
@@ -280,31 +292,35 @@ def rpc_step(t, c, y, p, u, h):
     put3(c, C_Z2, z2)
     put3(c, C_Z3, z3)
     put3(c, C_Z4, z4)
-    put3(c, C_ETA_D, ref)  # FIX: log the reference tracked (X1 if "filtered"), not eta_d
-    put3(c, C_PI, Pi1)
-    put3(c, C_TAU_G, tau_real)
-    put3(c, C_D_HAT_F, z2)
-    put3(c, C_D_HAT_T, z4)
+    put3(c, C_REF, ref)
+    set3(out.eta_1d, ref)  # the reference tracked (X1 if "filtered"), not eta_d
+    set3(out.Pi_1, Pi1)
+    for i in range(3):
+        out.s[i] = s1[i]
+        out.s[3 + i] = s2[i]
+    set3(out.d_hat_f, z2)
+    set3(out.d_hat_t, z4)
 
 
-@numba.njit(**FAST_JIT)
-def rac_step(t, c, y, p, u, h):
+@numba.njit(**FAST)
+def rac_step(t, c, y, p, out):
     """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
+    h = p.T_s
     a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
     eta1, Om1 = vec3(y, 6), vec3(y, 9)
     eta2, Om2 = vec3(y, 15), vec3(y, 21)
+    init = c[C_INIT] == 0.0
     # altitude, Eq. (29): dz_ddot = F3 + Pi3 + d3
     F3 = -p.g - a2[2]  # Eq. (29)
-    if c[C_INIT] < 0.5:
+    if init:
         c[C_Z5] = y[Y_REL + 5]
     # the altitude channel (lane 0) and the relative attitude: law terms computed together
     z3, vz3 = (y[Y_REL + 2], 0.0, 0.0), (y[Y_REL + 5], 0.0, 0.0)
     rel_eta, rel_eta_dot = vec3(y, Y_REL + 6), vec3(y, Y_REL + 9)
     T3, T4 = law_terms3x2(GROUP_ALTITUDE, z3, vz3, GROUP_REL_ATTITUDE, rel_eta, rel_eta_dot, p)
     P3, s3, k3 = law3(GROUP_ALTITUDE, z3, vz3, (F3, 0.0, 0.0), (c[C_Z6], 0.0, 0.0),
-                      (c[C_KHAT + 2], 0.0, 0.0), T3, p, h)
+                      (c[C_KHAT + 2], 0.0, 0.0), T3, p)
     Pi3 = P3[0]
-    c[C_S + 2] = s3[0]
     c[C_KHAT + 2] = k3[0]
     c1 = cos3(eta1[0], eta1[1], eta1[2])  # the same SIMD call as R_r(eta1)'s
     ctc = c1[0] * c1[1]
@@ -313,79 +329,84 @@ def rac_step(t, c, y, p, u, h):
     W1, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
     W2 = R_r(eta2)
     eta2_dot = matvec(W2, Om2)
-    s1 = matvec(R_r_dot(eta2, eta2_dot), Om2)
-    s2 = matvec(W2, vec3(y, Y_ACC + 3))
-    F4 = (Fa[0] - s1[0] - s2[0], Fa[1] - s1[1] - s2[1], Fa[2] - s1[2] - s2[2])  # Eq. (30)
-    if c[C_INIT] < 0.5:
+    r1 = matvec(R_r_dot(eta2, eta2_dot), Om2)
+    r2 = matvec(W2, vec3(y, Y_ACC + 3))
+    F4 = (Fa[0] - r1[0] - r2[0], Fa[1] - r1[1] - r2[1], Fa[2] - r1[2] - r2[2])  # Eq. (30)
+    if init:
         put3(c, C_Z7, rel_eta_dot)
     Pi4, s4, k4 = law3(GROUP_REL_ATTITUDE, rel_eta, rel_eta_dot, F4, vec3(c, C_Z8),
-                       vec3(c, C_KHAT + 3), T4, p, h)
-    put3(c, C_S + 3, s4)
+                       vec3(c, C_KHAT + 3), T4, p)
     put3(c, C_KHAT + 3, k4)
+    u = out.u
     allocate(T_m, torque_from_Pi(Pi4, eta1, p), p, u)
-    apply_limits(u, p, h, c)
+    out.saturated = apply_limits(u, p)
     # observers (31), (32) with the realised inputs
     c[C_Z5], c[C_Z6] = ftdo_scalar_step(c[C_Z5], c[C_Z6], y[Y_REL + 5], F3 + u[0] / p.m * ctc,
                                         p.lambda_7, p.lambda_8, p.lambda_9, p.p_d, h)  # Eq. (31)
-    tau_real = tau_gamma_of(u, p)
-    Pi4_real = Pi_from_torque(tau_real, W1, p)
+    Pi4_real = Pi_from_torque(tau_gamma_of(u, p), W1, p)
     known = (F4[0] + Pi4_real[0], F4[1] + Pi4_real[1], F4[2] + Pi4_real[2])
     z7, z8 = ftdo_vector_step(vec3(c, C_Z7), vec3(c, C_Z8), rel_eta_dot, known,
                               p.lambda_10, p.lambda_11, p.lambda_12, p.p_d, h)  # Eq. (32)
     put3(c, C_Z7, z7)
     put3(c, C_Z8, z8)
-    put3(c, C_ETA_D, eta2)
-    put3(c, C_TAU_G, tau_real)
-    put3(c, C_D_HAT_T, z8)
-    put3(c, C_PI, (0.0, 0.0, Pi3))
-    put3(c, C_D_HAT_F, (0.0, 0.0, c[C_Z6]))
+    set3(out.eta_1d, eta2)
+    set3(out.Pi_1, (0.0, 0.0, Pi3))
+    out.s[2] = s3[0]
+    for i in range(3):
+        out.s[3 + i] = s4[i]
+    set3(out.d_hat_f, (0.0, 0.0, c[C_Z6]))
+    set3(out.d_hat_t, z8)
 
 
-@numba.njit(**FAST_JIT)
+@numba.njit(**FAST)
 def hover_reached(y, c, p):
-    """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7)."""
+    """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7), the
+    attitude error against the reference of the last sample."""
     r = Y_REL
     e = np.sqrt((y[r] - p.x_d) ** 2 + (y[r + 1] - p.y_d) ** 2 + (y[r + 2] - p.z_d) ** 2)
     v = np.sqrt(y[r + 3] ** 2 + y[r + 4] ** 2 + y[r + 5] ** 2)
     a = 0.0
     for i in range(3):
-        a += (y[6 + i] - c[C_ETA_D + i]) ** 2
+        a += (y[6 + i] - c[C_REF + i]) ** 2
     return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
 
 
-@numba.njit(**FAST_JIT)
-def open_loop_step(t, c, y, p, u, h):
+@numba.njit(**FAST)
+def open_loop_step(t, c, y, p, out):
     """Constant rotor inputs u_open (the hover trim by default; scenario hover-open-loop)."""
-    u[0] = p.u_open_0
-    u[1] = p.u_open_1
-    u[2] = p.u_open_2
-    u[3] = p.u_open_3
+    out.u[0] = p.u_open_0
+    out.u[1] = p.u_open_1
+    out.u[2] = p.u_open_2
+    out.u[3] = p.u_open_3
 
 
-@numba.njit(**FAST_JIT)
-def builtin_control(t, c, y, p, u, h):
-    """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC."""
+@numba.njit(**FAST)
+def builtin_control(t, c, y, p, user, out):
+    """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC.
+
+    Phase (``out.phase``): PHASE_APPROACH under RPC, PHASE_DESCENT under RAC; touchdown is
+    armed in the descent only.
+    """
     if p.law == LAW_OPEN_LOOP:
-        open_loop_step(t, c, y, p, u, h)
+        open_loop_step(t, c, y, p, out)
         return
-    if c[C_INIT] < 0.5:
-        c[C_PHASE] = 1.0 if p.mission == MISSION_DESCENT else 0.0
-        c[C_T_SWITCH] = np.nan
+    if c[C_INIT] == 0.0:
+        out.phase = PHASE_DESCENT if p.mission == MISSION_DESCENT else PHASE_APPROACH
         for i in range(6):
             c[C_KHAT + i] = p.asmc_k0
-    elif c[C_PHASE] == 0.0 and p.mission != MISSION_APPROACH:
+    elif out.phase == PHASE_APPROACH and p.mission != MISSION_APPROACH:
         go = hover_reached(y, c, p) if p.switch_mode == SWITCH_HOVER else t >= p.t_switch
         if go:
             # continuous hand-over: RAC observers start from the RPC estimates
-            c[C_PHASE] = 1.0
-            c[C_T_SWITCH] = t
+            out.phase = PHASE_DESCENT
             c[C_Z5] = y[Y_REL + 5]
             c[C_Z6] = c[C_Z2 + 2]
             for i in range(3):
                 c[C_Z7 + i] = y[Y_REL + 9 + i]
                 c[C_Z8 + i] = c[C_Z4 + i]
-    if c[C_PHASE] == 0.0:
-        rpc_step(t, c, y, p, u, h)
+    out.touchdown_armed = out.phase == PHASE_DESCENT
+    if out.phase == PHASE_APPROACH:
+        rpc_step(t, c, y, p, out)
     else:
-        rac_step(t, c, y, p, u, h)
+        rac_step(t, c, y, p, out)
     c[C_INIT] = 1.0

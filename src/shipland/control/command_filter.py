@@ -7,8 +7,10 @@ frequency ("damping frequency" in the paper). Initialise X1 = eta_1d(0), X2 = 0.
 
 import numba
 
+from shipland.core.jit import INLINE
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+@numba.njit(**INLINE)
 def command_filter_step(X1, X2, eta_d, omega_n, Lambda, h):
     """One explicit Euler step of (10) on 3-vectors; returns (X1_new, X2_new, X2_dot) as
     3-tuples, X2_dot being the derivative at the old state (hat eta_ddot_1d)."""

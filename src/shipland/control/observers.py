@@ -16,14 +16,16 @@ import math
 
 import numba
 
+from shipland.core.jit import INLINE
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+@numba.njit(**INLINE)
 def power_p_d_minus_1(x, sqrt_x, p_d):
     """x^(p_d - 1) for x >= 0, given sqrt(x): exactly sqrt_x for the paper's p_d = 3/2."""
     return sqrt_x if p_d == 1.5 else math.pow(x, p_d - 1.0)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
     """Euler step of the 3-vector observer (11)/(12)/(32); returns (z1_new, z2_new).
 
@@ -47,7 +49,7 @@ def ftdo_vector_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
              z2[2] - h * g2 * kap[2]))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def ftdo_scalar_step(z1, z2, meas, known, lambda_a, lambda_b, lambda_c, p_d, h):
     """Euler step of the scalar altitude observer (31); returns (z1_new, z2_new)."""
     kap = z1 - meas  # kappa_z = varsigma_5 - dz_dot

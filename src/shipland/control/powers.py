@@ -14,10 +14,12 @@ import math
 
 import numba
 
-from shipland.models.vmath import sin3
+from shipland.core.jit import INLINE
+
+from shipland.core.vmath import sin3
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def sig(x, r):
     """sig^r(x) = |x|^r sign(x), with sig(0) = 0 (REVIEW §1)."""
     if x == 0.0:
@@ -25,7 +27,7 @@ def sig(x, r):
     return math.copysign(abs(x) ** r, x)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def _mu_nu_lane(x, varpi, y, mu_sin):
     if x >= varpi:
         return 1.0, 1.0 / x  # Eq. (19)
@@ -34,7 +36,7 @@ def _mu_nu_lane(x, varpi, y, mu_sin):
     return mu_sin, mu_sin / x  # Eq. (19)/(24)/(37)/(38): mu = sin(y x)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def mu_nu3(x, varpi):
     """(mu, nu) of three channels (3-tuples) from x = |v|^(c-1) >= 0 (3-tuple).
 
@@ -47,7 +49,7 @@ def mu_nu3(x, varpi):
     return (a[0], b[0], c[0]), (a[1], b[1], c[1])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def mu_nu(v, c, varpi):
     """(mu, nu) of Eq. (19)/(24)/(37)/(38) at velocity error v; c = q/p in (1, 2).
 

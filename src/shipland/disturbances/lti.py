@@ -8,6 +8,8 @@ the tests check against ``scipy.signal`` itself.
 """
 
 import numba
+
+from shipland.core.jit import KERNEL
 import numpy as np
 
 
@@ -47,7 +49,7 @@ def ss2tf(A, B, C, D):
     return num, den
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**KERNEL)
 def lfilter_tdf2(b, a, x, zi):
     """y = filter(b, a, x) with initial state zi, transposed direct form II, a[0] == 1
     (the recursion of scipy.signal.lfilter)."""

@@ -22,6 +22,8 @@ import math
 
 import numba
 
+from shipland.core.jit import INLINE
+
 __all__ = [
     "PAPER_WIND_BASE_CONDITION_1",
     "PAPER_WIND_BASE_CONDITION_2",
@@ -37,7 +39,7 @@ PAPER_WIND_C = (0.04, 0.05, 0.03)
 PAPER_WIND_OMEGA = 0.5
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def steady_wind(t, base, c_1, c_2, c_3, omega):
     """Sec. 5 wind profile.
 
@@ -52,7 +54,7 @@ def steady_wind(t, base, c_1, c_2, c_3, omega):
     return base - c_1 * co, base + c_2 * co, base - c_3 * co
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def one_minus_cosine_gust(t, amplitude, duration, t_start):
     """Discrete 1-cosine gust: (amplitude/2)(1 - cos(2 pi (t - t_start)/duration)).
 

@@ -11,7 +11,7 @@
   set so that the baseline spends the same outer-loop feedback effort
   (:func:`feedback_effort`) as the fixed-time controller on the same scenario with
   turbulence off; the best equal-effort candidate is kept. The results are the
-  defaults of ``FiniteTimeSpec`` / ``AdaptiveSMCSpec`` (experiments/scenario.py).
+  defaults of ``FiniteTimeSpec`` / ``AdaptiveSMCSpec`` (config/scenario.py).
 
 Controllers are the built-in laws (``control.law``: "fixed-time", "finite-time",
 "adaptive-smc") and user controllers (numba-compiled ``control_step(t, c, y, p, u, h)``,
@@ -61,7 +61,7 @@ IC_COLUMNS = ("controller", "initial_distance_m", "settling_time_s", "settling_t
 
 def _scenario(scenario):
     if isinstance(scenario, (str, Path)):
-        from shipland.experiments.scenario import load_scenario
+        from shipland.config.scenario import load_scenario
 
         return load_scenario(scenario)
     return scenario
@@ -309,19 +309,12 @@ def compare_study(scenario, controllers=BUILTIN, out_dir=None, initial_distances
         ic_rows, ic_results = initial_condition_study(sc, initial_distances, controllers,
                                                       user_controllers, ic_duration, threads)
     written = []
-    if out_dir is not None:
-        from shipland.plotting.compare import plot_errors, plot_initial_conditions
-
+    if out_dir is not None:  # the data files; the figures: plotting.compare.plot_comparison
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written.append(write_csv(out / "table3.csv", rows, TABLE3_COLUMNS))
-        for name, r in results.items():
-            written.append(plot_errors(r, out / figure_name(name),
-                                       title=FIGURE_TITLES.get(name, f"user controller {name!r}")))
         if ic_rows is not None:
             written.append(write_csv(out / "initial_conditions.csv", ic_rows, IC_COLUMNS))
-            written.append(plot_initial_conditions(ic_rows, ic_results,
-                                                   out / "fig10_11_initial_conditions.png"))
     return Comparison(rows, ic_rows, results, ic_results, written)
 
 
@@ -332,13 +325,11 @@ def compare(scenario, controllers=BUILTIN, out_dir=None, initial_distances=None,
     scenario : Scenario, shipped name or path. Every controller runs on it with the same
         seed and run index (common random numbers).
     controllers : built-in laws (and/or keys of ``user_controllers``) to run.
-    out_dir : if given, writes ``table3.csv``, ``fig5_fixed_time.png``,
-        ``fig8_finite_time.png``, ``fig9_adaptive_smc.png`` (``fig_user_<name>.png`` for user
-        controllers) and, with ``initial_distances``, ``initial_conditions.csv`` and
-        ``fig10_11_initial_conditions.png``.
+    out_dir : if given, writes ``table3.csv`` and, with ``initial_distances``,
+        ``initial_conditions.csv`` (the figures: ``plotting.compare.plot_comparison``).
     initial_distances : initial position errors [m] of the initial-condition study
         (Figs. 10, 11; :func:`with_initial_distance`); None skips it.
-    user_controllers : {name: numba-compiled control_step(t, c, y, p, u, h)}
+    user_controllers : {name: numba-compiled control_step(t, c, y, p, user, out)}
         (docs/controllers.md); they run after ``controllers``.
     ic_duration : sim.duration [s] of the initial-condition runs (default: the scenario's,
         at least 40 s).

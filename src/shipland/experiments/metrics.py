@@ -13,7 +13,7 @@ Error signals (docs/metrics.md):
 
 import numpy as np
 
-from shipland.sim import layout as L
+from shipland.core import layout as L
 
 AXES = ("x", "y", "z")
 ANGLES = ("phi", "theta", "psi")
@@ -75,6 +75,7 @@ def run_summary(result, i=0):
     out["peak_thrust_N"] = float(s[L.S_PEAK_TM])
     out["peak_torque_Nm"] = {a: float(s[L.S_PEAK_TAU_X + j]) for j, a in enumerate(AXES)}
     out["saturated_time_s"] = float(s[L.S_SAT_TIME])
+    out["truth"] = result.truth_draws(i)  # the model error this run's controller did not know
     out["touchdown"] = result.touchdown(i)
     out["success"] = result.success(i) if out["touchdown"] else False
     return out

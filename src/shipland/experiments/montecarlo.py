@@ -51,12 +51,17 @@ from pathlib import Path
 
 import numpy as np
 
-from shipland.experiments.schema import ScenarioError
+from shipland.config.schema import ScenarioError
+from shipland.core import layout as L
+from shipland.sim.realize import DRAW_NAMES
 
-FORMAT = "shipland-montecarlo/1"
+FORMAT = "shipland-montecarlo/2"
+#: the truth draws of each run (model uncertainty the controller does not know)
+DRAW_FIELDS = DRAW_NAMES
+FLOAT_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
+                "t_end_s") + DRAW_FIELDS
 FIELDS = ("run", "seed", "status", "success", "touchdown_time_s", "x", "y", "radius", "vz",
-          "phi", "theta", "psi", "t_end_s", "reason")
-FLOAT_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi", "t_end_s")
+          "phi", "theta", "psi", "t_end_s", "reason") + DRAW_FIELDS
 FINAL_STATUSES = ("touchdown", "completed", "timeout", "diverged", "left_envelope")
 TIMING_KEYS = ("runs_per_s", "timing")  # the only non-reproducible keys of summary.json
 RADII = (0.4, 0.45)  # m, Fig. 14: "available" radius (D1) and the landing requirement R
@@ -128,8 +133,6 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
 
 def result_rows(result, root_seed):
     """Per-run rows (dicts with ``FIELDS``) of a ``SimResult``."""
-    from shipland.sim import layout as L
-
     rows = []
     for i in range(result.n_runs):
         td = result.touchdown(i)
@@ -141,6 +144,7 @@ def result_rows(result, root_seed):
         else:
             row.update(touchdown_time_s=td["time_s"], x=td["x"], y=td["y"], radius=td["radius"],
                        vz=td["vz"], phi=td["phi"], theta=td["theta"], psi=td["psi"])
+        row.update(result.truth_draws(i))
         rows.append(row)
     return rows
 
@@ -198,7 +202,7 @@ def read_landings(path):
 
 def run_chunk(toml_text, lo, hi, root_seed, threads=None):
     """Simulate runs lo .. hi-1 of the scenario given as TOML text; returns their rows."""
-    from shipland.experiments.scenario import from_dict
+    from shipland.config.scenario import from_dict
     from shipland.sim.simulate import simulate
 
     sc = from_dict(tomllib.loads(toml_text))
@@ -381,7 +385,7 @@ def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
 # --------------------------------------------------------------------------------------
 
 def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=None, progress=True,
-                   threads=None, plot=True):
+                   threads=None):
     """Run (or resume) a Monte-Carlo study; returns the summary dict (see the module doc).
 
     scenario : Scenario; its ``sim.seed`` is replaced by ``root_seed``.
@@ -389,9 +393,10 @@ def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=Non
     chunk : runs per chunk (the unit of resume and of dask tasks); results do not depend on it.
     scheduler : None (threads in this process), 'local:K' or 'tcp://HOST:PORT' (dask).
     threads : threads per chunk with scheduler None (default: all cores).
-    progress : tqdm bar (runs, ETA) on stderr.  plot : write landing_points.png.
+    progress : tqdm bar (runs, ETA) on stderr. The figure (landing_points.png) is drawn by
+    the caller (``shipland.plotting.montecarlo.plot_landing_points``; the CLI does).
     """
-    from shipland.experiments.scenario import from_dict
+    from shipland.config.scenario import from_dict
     from shipland.sim.io import atomic_write_text, write_json
 
     errors = []
@@ -499,10 +504,5 @@ def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=Non
                              "chunk": chunk, "scheduler": scheduler or "threads",
                              "threads": threads}
         atomic_write_text(out_dir / "landings.csv", rows_csv(rows))
-        if plot:
-            from shipland.plotting.montecarlo import plot_landing_points
-
-            plot_landing_points({sc.name: rows}, out_dir / "landing_points.png",
-                                title=f"{sc.name}: {n_runs} runs, seed {root_seed}")
         write_json(out_dir / "summary.json", summary)  # last: marks a finished study
     return summary

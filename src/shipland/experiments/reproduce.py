@@ -14,11 +14,13 @@ claims.json holds, for each quantitative claim of Section 5, the paper's value, 
 import csv
 import json
 import shutil
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from shipland.experiments.scenario import load_scenario
+from shipland.config.scenario import load_scenario
+from shipland.experiments.compare import PAPER_TABLE3
 
 FIGS = {
     "fig04": "fig04_trajectories_rpc", "fig05": "fig05_errors_rpc", "fig06": "fig06_inputs_rpc",
@@ -28,7 +30,6 @@ FIGS = {
     "fig13": "fig13_errors_rac", "fig14": "fig14_landing_points",
     "fig14b": "fig14_landing_points_fig14_convention",
 }
-VECTOR = ("png", "pdf")
 MC_STUDIES = {"D1": "mc-d1", "D2": "mc-d2", "D3": "mc-d3"}
 MC_CONVENTIONS = ("literal", "fig14")  # shipped mc-d* / the convention that reproduces Fig. 14
 
@@ -52,49 +53,47 @@ def _single(name, out):
     return r
 
 
+@dataclass
+class Reproduction:
+    """What :func:`reproduce` computed, for the figures (``plotting.paper.paper_figures``):
+    single runs {scenario: SimResult}, the robust comparison (``compare.Comparison``) and
+    the Monte-Carlo rows {convention: {"D1": rows, ...}}."""
+
+    out: Path
+    runs: dict = field(default_factory=dict)
+    comparison: object = None
+    montecarlo: dict = field(default_factory=dict)
+
+
 def reproduce(out_dir="reproduce", quick=False, progress=True):
-    """Regenerate the paper's figures, Table 3, bounds and claims into ``out_dir``."""
+    """Regenerate the paper's runs and studies, Table 3, bounds and claims into ``out_dir``
+    (data files); returns a :class:`Reproduction` for the figures."""
     from shipland.control.bounds import scenario_bounds
-    from shipland.experiments.compare import FIGURE_TITLES, compare_study
+    from shipland.experiments.compare import compare_study
     from shipland.experiments.montecarlo import (FIG14_CONVENTION, PAPER_RAC_LAW, read_landings,
                                                  run_montecarlo)
-    from shipland.plotting import figures as F
-    from shipland.plotting.compare import plot_errors, plot_initial_conditions
-    from shipland.plotting.montecarlo import plot_landing_points
     from shipland.sim.io import write_json
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    rep = Reproduction(out)
     n_mc = 20 if quick else 100
     distances = (5.0, 10.0, 20.0, 50.0)
     steps = ["rpc", "compare-ideal", "compare-robust", "rac", "montecarlo", "bounds", "claims"]
     for step in _progress(steps, progress):
         if step == "rpc":
-            r = _single("rpc", out)
-            F.fig4_trajectories(r, out / FIGS["fig04"])
-            F.fig6_inputs(r, out / FIGS["fig06"])
-            F.fig_wind(r, out / FIGS["fig07"], title="Fig. 7: external disturbances in RPC")
-            F.fig_estimates(r, out / "fig07b_estimates_rpc")
-            _single("paper-rpc", out)
-            _single("paper-rpc-ideal", out)
-            _single("landing", out)
+            for name in ("rpc", "paper-rpc", "paper-rpc-ideal", "landing"):
+                rep.runs[name] = _single(name, out)
         elif step == "compare-ideal":
             compare_study("paper-rpc-ideal", out_dir=out / "compare_ideal")
             shutil.copyfile(out / "compare_ideal" / "table3.csv", out / "table3.csv")
         elif step == "compare-robust":
-            c = compare_study("rpc", out_dir=out / "compare_robust", initial_distances=distances,
-                              ic_duration=30.0 if not quick else 25.0)
-            for law, key in (("fixed-time", "fig05"), ("finite-time", "fig08"), ("adaptive-smc", "fig09")):
-                plot_errors(c.results[law], out / FIGS[key], title=FIGURE_TITLES[law], formats=VECTOR)
-            plot_initial_conditions(c.initial_conditions, c.ic_results, out / FIGS["fig10_11"], formats=VECTOR)
+            rep.comparison = compare_study("rpc", out_dir=out / "compare_robust",
+                                           initial_distances=distances,
+                                           ic_duration=30.0 if not quick else 25.0)
         elif step == "rac":
-            r = _single("rac", out)
-            F.fig_wind(r, out / FIGS["fig12a"], title="Fig. 12: wind condition 1 (RAC)")
-            plot_errors(r, out / FIGS["fig13"], title="Fig. 13: relative altitude and attitude (RAC)",
-                        formats=VECTOR)
-            r2 = _single("mc-d2", out)
-            F.fig_wind(r2, out / FIGS["fig12b"], title="Fig. 12: wind condition 2 (RAC)")
-            _single("paper-rac", out)
+            for name in ("rac", "mc-d2", "paper-rac"):
+                rep.runs[name] = _single(name, out)
         elif step == "montecarlo":
             sets = {"literal": (), "fig14": FIG14_CONVENTION + PAPER_RAC_LAW}
             for conv in MC_CONVENTIONS:
@@ -105,9 +104,7 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
                         shutil.rmtree(d)  # a reproduction starts from nothing
                     run_montecarlo(load_scenario(name, list(sets[conv])), n_mc, 0, d, progress=False)
                     conditions[label] = read_landings(d / "landings.csv")
-                stem = FIGS["fig14"] + ("" if conv == "literal" else "_fig14_convention")
-                plot_landing_points(conditions, out / stem, formats=VECTOR,
-                                    title=f"Fig. 14: touchdown points (D1, D2, D3), {conv} turbulence")
+                rep.montecarlo[conv] = conditions
         elif step == "bounds":
             write_json(out / "bounds.json", {name: scenario_bounds(load_scenario(name),
                                                                    ("corrected", "printed"))
@@ -116,7 +113,7 @@ def reproduce(out_dir="reproduce", quick=False, progress=True):
             claims = collect_claims(out)
             write_json(out / "claims.json", claims)
             (out / "claims.md").write_text(render_claims(claims))
-    return out
+    return rep
 
 
 # --------------------------------------------------------------------------------------
@@ -200,13 +197,7 @@ def collect_claims(out):
             f"{paper_t:g} s", f"{t:.2f} s (2 % band, robust cascade)",
             _status(abs(t - paper_t) <= 0.25 * paper_t, t > pos(rpc)),
             "baseline gains are ours (fairness rule, docs/comparison.md)", "compare_robust")
-    paper_t3 = {("fixed-time", "IAE"): [1172.1, 1216.8, 1071.9],
-                ("fixed-time", "ITAE"): [2.238e5, 2.359e5, 2.025e5],
-                ("finite-time", "IAE"): [2154.3, 3026.1, 2175.0],
-                ("finite-time", "ITAE"): [5.819e5, 2.082e6, 6.521e6],
-                ("adaptive-smc", "IAE"): [2609.8, 3259.4, 2646.4],
-                ("adaptive-smc", "ITAE"): [7.626e5, 3.494e6, 8.391e6]}
-    for (ctrl, metric), pv in paper_t3.items():
+    for (ctrl, metric), pv in PAPER_TABLE3.items():
         ours = t3[(ctrl, metric, "paper")]
         rel = [o / p - 1 for o, p in zip(ours, pv)]
         ok = all(abs(x) <= 0.05 for x in rel)
@@ -275,4 +266,4 @@ def figure_paths(out):
     return [out / f"{stem}.{ext}" for stem in FIGS.values() for ext in ("png", "pdf")]
 
 
-__all__ = ["reproduce", "collect_claims", "render_claims", "figure_paths"]
+__all__ = ["reproduce", "Reproduction", "collect_claims", "render_claims", "figure_paths", "FIGS"]

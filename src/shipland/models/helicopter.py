@@ -11,20 +11,22 @@ tau and d_tau are body-frame (docs/frames.md).
 """
 
 import numba
+
+from shipland.core.jit import INLINE
 import numpy as np
 
 from shipland.models.rotations import R_r, R_t, cross, matvec
-from shipland.models.vmath import cos3, sin3
+from shipland.core.vmath import cos3, sin3
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def rotor_torque(T, C, D):
     """Rotor reaction torque tau_i = C_i |T_i|^1.5 + D_i  [Eq. 3]."""
     a = abs(T)
     return C * a * np.sqrt(a) + D  # Eq. (3): |T|^1.5 = |T| sqrt|T|
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def flapping_trig(a_s, b_s):
     """(sin a_s, cos a_s, sin b_s, cos b_s) of the flapping angles (two SIMD calls)."""
     s = sin3(a_s, b_s, 0.0)
@@ -32,7 +34,7 @@ def flapping_trig(a_s, b_s):
     return s[0], c[0], s[1], c[1]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def rotor_wrench(u, p):
     """Full rotor force f (body) and torque tau (body) of Eq. (3): returns (f, tau) tuples."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
@@ -48,7 +50,7 @@ def rotor_wrench(u, p):
     return f, tau
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def A_tau_tau_B(T_m, p):
     """Allocation matrix A_tau(T_m) and offset tau_B(T_m) of the control model [Eq. 4]."""
     tau_m = rotor_torque(T_m, p.C_m, p.D_m)
@@ -59,7 +61,7 @@ def A_tau_tau_B(T_m, p):
     return A, tau_B
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def solve3(A, b):
     """A^-1 b for a 3x3 system (tuple rows) by Cramer's rule."""
     c00 = A[1][1] * A[2][2] - A[1][2] * A[2][1]
@@ -75,7 +77,7 @@ def solve3(A, b):
     return x0, x1, x2
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def allocate(T_m, tau_gamma, p, u):
     """Rotor inputs from (T_m, tau_gamma): M = A_tau^-1 (tau_gamma - tau_B), u = [T_m, M]."""
     A, tau_B = A_tau_tau_B(T_m, p)
@@ -86,7 +88,7 @@ def allocate(T_m, tau_gamma, p, u):
     u[3] = M[2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def tau_gamma_of(u, p):
     """Control-model torque tau_gamma = A_tau M + tau_B for rotor inputs u [Eq. 4]."""
     A, tau_B = A_tau_tau_B(u[0], p)
@@ -95,7 +97,7 @@ def tau_gamma_of(u, p):
     return Am[0] + tau_B[0], Am[1] + tau_B[1], Am[2] + tau_B[2]  # Eq. (4)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def f_Delta(u):
     """Force model error f_Delta = f - T_m e3 (body frame) [Eq. 185]."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
@@ -105,7 +107,7 @@ def f_Delta(u):
             T_m * (ca * cb - 1.0))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def tau_Delta(u, p):
     """Torque model error tau_Delta = tau - tau_gamma [Eq. 190]."""
     T_m, T_t, a_s, b_s = u[0], u[1], u[2], u[3]
@@ -117,7 +119,7 @@ def tau_Delta(u, p):
             tau_m * (ca * cb - 1.0) - T_m * p.l_m * (sb - b_s))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def helicopter_rhs(t, x, u, w, p, out):
     """Truth-plant derivative of the helicopter state [Eq. 3], written into ``out[0:12]``.
 

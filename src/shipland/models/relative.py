@@ -5,15 +5,17 @@ eta = eta_1 - eta_2 = [phi, theta, psi], eta_dot = R_r1 Omega_1 - R_r2 Omega_2,
 Omega = Omega_1 - R_r1^-1 R_r2 Omega_2 (helicopter body frame).
 
 Plant state layout (24): [xi_1, V_1, eta_1, Omega_1, xi_2, eta_2, V_2, Omega_2]
-(``shipland.sim.layout.X_NAMES``).
+(``shipland.core.layout.X_NAMES``).
 """
 
 import numba
 
+from shipland.core.jit import INLINE
+
 from shipland.models.rotations import R_r, R_r_inv, R_t, cross, matTvec, matvec
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0):
     """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [REVIEW 2.5]; acc_body = [V_2_dot, Omega_2_dot].
 
@@ -25,7 +27,7 @@ def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0):
                   (c[0] + acc_body[j0], c[1] + acc_body[j0 + 1], c[2] + acc_body[j0 + 2]))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def relative_state(x, out, j0=0):
     """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state
     x (24), written into out[j0:j0 + 12] (x may be the measurement y, out too)."""
@@ -41,7 +43,7 @@ def relative_state(x, out, j0=0):
         out[j0 + 9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def relative_Omega(x):
     """Omega = Omega_1 - R_r12 Omega_2 with R_r12 = R_r1^-1 R_r2 [Eq. 7], helicopter body frame."""
     e2 = matvec(R_r((x[15], x[16], x[17])), (x[21], x[22], x[23]))
@@ -49,7 +51,7 @@ def relative_Omega(x):
     return x[9] - o[0], x[10] - o[1], x[11] - o[2]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def reconstruct_ship(x1, rel, out):
     """Remark 4: ship state [xi_2, eta_2, V_2, Omega_2] (12) from the helicopter state
     x1 (12) and the relative measurement rel = [xi, V, eta, eta_dot] (12)."""

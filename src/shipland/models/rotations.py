@@ -15,12 +15,14 @@ angles in a compiled kernel.
 """
 
 import numba
+
+from shipland.core.jit import INLINE
 import numpy as np
 
-from shipland.models.vmath import cos3, sin3
+from shipland.core.vmath import cos3, sin3
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def R_t(eta):
     """Body -> inertial rotation R_t(eta) = Rz(psi) Ry(theta) Rx(phi)  [Sec. 3, R_t1/R_t2]."""
     sf, st, sp = sin3(eta[0], eta[1], eta[2])
@@ -30,7 +32,7 @@ def R_t(eta):
             (-st, ct * sf, ct * cf))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def R_r(eta):
     """Euler-rate matrix W(phi, theta): eta_dot = R_r(eta) Omega  [Sec. 3, R_r1/R_r2].
 
@@ -44,7 +46,7 @@ def R_r(eta):
     return ((1.0, sf * tt, cf * tt), (0.0, cf, -sf), (0.0, sf / ct, cf / ct))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def R_r_inv(eta):
     """Inverse Euler-rate matrix: Omega = R_r(eta)^-1 eta_dot."""
     sf, st, _ = sin3(eta[0], eta[1], eta[2])
@@ -52,7 +54,7 @@ def R_r_inv(eta):
     return ((1.0, 0.0, -st), (0.0, cf, sf * ct), (0.0, -sf, cf * ct))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def R_r_dot(eta, eta_dot):
     """Time derivative of R_r along eta_dot: phi_dot dW/dphi + theta_dot dW/dtheta (REVIEW 2.8)."""
     sf, st, _ = sin3(eta[0], eta[1], eta[2])
@@ -65,7 +67,7 @@ def R_r_dot(eta, eta_dot):
             (0.0, fd * cf / ct + td * sf * st * c2, -fd * sf / ct + td * cf * st * c2))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def matvec(A, x):
     """A @ x for a 3x3 matrix (tuple rows) and a 3-vector."""
     return (A[0][0] * x[0] + A[0][1] * x[1] + A[0][2] * x[2],
@@ -73,7 +75,7 @@ def matvec(A, x):
             A[2][0] * x[0] + A[2][1] * x[1] + A[2][2] * x[2])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def matTvec(A, x):
     """A^T @ x for a 3x3 matrix (tuple rows) and a 3-vector."""
     return (A[0][0] * x[0] + A[1][0] * x[1] + A[2][0] * x[2],
@@ -81,7 +83,7 @@ def matTvec(A, x):
             A[0][2] * x[0] + A[1][2] * x[1] + A[2][2] * x[2])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def cross(a, b):
     """a x b."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])

@@ -12,10 +12,12 @@ Ship state (12): [xi_2 (3, inertial), eta_2 (3), V_2 (3, body), Omega_2 (3, body
 from dataclasses import dataclass
 
 import numba
+
+from shipland.core.jit import INLINE
 import numpy as np
 
 from shipland.models.rotations import R_r, R_t, matvec
-from shipland.models.vmath import sin3
+from shipland.core.vmath import sin3
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ def consistent_rates(zeta, vartheta, varrho):
     return -(np.asarray(zeta) / np.asarray(vartheta)) * np.cos(varrho)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def ship_accelerations(t, x2, p, i0=0):
     """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
 
@@ -83,7 +85,7 @@ def ship_accelerations(t, x2, p, i0=0):
     )
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def ship_disturbance(t, p):
     """Bounded ship disturbances [d_t1, d_t2, d_t3, d_s1, d_s2, d_s3] of Eq. (6):
     sinusoids of amplitude d_* and frequency dship_omega with seeded phases (0 by default)."""
@@ -97,7 +99,7 @@ def ship_disturbance(t, p):
             p.d_s3 * b[2])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def ship_rhs(t, x2, p, out, i0=0):
     """Derivative of the 12-element ship state [Eqs. 5, 6] held at x2[i0:i0 + 12],
     written into out[i0:i0 + 12]."""

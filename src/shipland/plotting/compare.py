@@ -66,3 +66,23 @@ def plot_initial_conditions(rows, results, path, formats=("png",)):
     ax.set_title("position settling time versus initial distance")
     ax.legend(ncol=2, fontsize=7)
     return save(fig, path, formats=formats)[0]
+
+
+def plot_comparison(comparison, out_dir):
+    """The figures of a ``compare_study`` result: one error figure per controller
+    (``fig5_fixed_time.png``, ``fig8_finite_time.png``, ``fig9_adaptive_smc.png``,
+    ``fig_user_<name>.png``) and, with the initial-condition study,
+    ``fig10_11_initial_conditions.png``. Returns the written paths."""
+    from pathlib import Path
+
+    from shipland.experiments.compare import FIGURE_TITLES, figure_name
+
+    out = Path(out_dir)
+    written = [plot_errors(r, out / figure_name(name),
+                           title=FIGURE_TITLES.get(name, f"user controller {name!r}"))
+               for name, r in comparison.results.items()]
+    if comparison.initial_conditions is not None:
+        written.append(plot_initial_conditions(comparison.initial_conditions,
+                                               comparison.ic_results,
+                                               out / "fig10_11_initial_conditions.png"))
+    return written

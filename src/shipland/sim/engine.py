@@ -17,25 +17,26 @@ Per step k (t = k h):
 import types
 
 import numba
+
+from shipland.core.jit import FAST, INLINE, KERNEL, STEP
 import numpy as np
 from numba.core.registry import CPUDispatcher as Dispatcher
 
-from shipland.control.cascade import FAST_JIT, STEP_JIT, builtin_control
+from shipland.control.cascade import builtin_control
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind
 from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_state
 from shipland.models.rotations import R_r, R_t, matvec
 from shipland.models.ship import ship_accelerations, ship_rhs
-from shipland.sim.layout import (
-    C_DIAG_END, C_ETA_D, C_PHASE, C_PI, C_SAT, C_T_SWITCH, C_TAU_G, INFO_DISTANCE, L_DIAG,
-    L_PHASE, L_REL, L_T, L_TRUE_D, L_U, L_W, L_X, MISSION_APPROACH, N_X, N_Y, S_INFO,
-    S_PEAK_TAU_X, S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END, S_T_SWITCH, S_TD_PHI, S_TD_T,
-    S_TD_VZ, S_TD_X, S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED, STATUS_LEFT_ENVELOPE,
-    STATUS_RUNNING, STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL,
+from shipland.core.layout import (
+    INFO_DISTANCE, L_PHASE, L_REL, L_T, L_TRUE_D, L_U, L_W, L_X, L_DIAG, MISSION_APPROACH, N_X,
+    N_Y, PHASE_APPROACH, S_INFO, S_PEAK_TAU_X, S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END,
+    S_T_SWITCH, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X, S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED,
+    STATUS_LEFT_ENVELOPE, STATUS_RUNNING, STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL,
 )
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def plant_rhs(t, x, u, w, p, out):
     """Truth plant: helicopter (Eq. 3) and ship (Eqs. 5, 6); x (24), u (7), w (6).
 
@@ -121,34 +122,35 @@ def _rk4_step(t, x, u, w, p, h, out, k1, k2, k3, k4, xs):
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def disturbance(t, p, turb, out):
-    """External wind disturbance w = [d_f (N, inertial), d_tau (N m, body)] at time t.
+@numba.njit(**INLINE)
+def disturbance(t, k, pt, turb, out):
+    """External wind disturbance w = [d_f (N, inertial), d_tau (N m, body)] at step k (t = k h).
 
-    Sec. 5 steady-plus-cosine profile, optional 1-cosine gust, and the turbulence
-    sample held over [k/rate, (k+1)/rate).
+    Sec. 5 steady-plus-cosine profile, optional 1-cosine gust, and the turbulence sample
+    k // turb_every, held over its interval [j/rate, (j+1)/rate) (the integer step count,
+    not t * rate, picks it: no sample is skipped by the rounding of t).
     """
-    W1, W2, W3 = steady_wind(t, p.wind_base, p.wind_c1, p.wind_c2, p.wind_c3, p.wind_omega)
-    gust = one_minus_cosine_gust(t, p.gust_amplitude, p.gust_duration, p.gust_start)
-    out[0] = W1 * p.wind_force_scale
-    out[1] = W2 * p.wind_force_scale
-    out[2] = W3 * p.wind_force_scale
-    out[3] = W1 * p.wind_torque_scale
-    out[4] = W2 * p.wind_torque_scale
-    out[5] = W3 * p.wind_torque_scale
-    out[0] += gust * p.gust_dir_0
-    out[1] += gust * p.gust_dir_1
-    out[2] += gust * p.gust_dir_2
-    out[3] += gust * p.gust_dir_3
-    out[4] += gust * p.gust_dir_4
-    out[5] += gust * p.gust_dir_5
+    W1, W2, W3 = steady_wind(t, pt.wind_base, pt.wind_c1, pt.wind_c2, pt.wind_c3, pt.wind_omega)
+    gust = one_minus_cosine_gust(t, pt.gust_amplitude, pt.gust_duration, pt.gust_start)
+    out[0] = W1 * pt.wind_force_scale
+    out[1] = W2 * pt.wind_force_scale
+    out[2] = W3 * pt.wind_force_scale
+    out[3] = W1 * pt.wind_torque_scale
+    out[4] = W2 * pt.wind_torque_scale
+    out[5] = W3 * pt.wind_torque_scale
+    out[0] += gust * pt.gust_dir_0
+    out[1] += gust * pt.gust_dir_1
+    out[2] += gust * pt.gust_dir_2
+    out[3] += gust * pt.gust_dir_3
+    out[4] += gust * pt.gust_dir_4
+    out[5] += gust * pt.gust_dir_5
     if turb.shape[0] > 0:
-        k = min(int(t * p.turb_rate), turb.shape[0] - 1)
+        j = min(k // pt.turb_every, turb.shape[0] - 1)
         for i in range(6):
-            out[i] += turb[k, i]
+            out[i] += turb[j, i]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def apply_faults(t, u, w, p):
     """Actuator faults (Remark 10): multiplicative/additive on thrust and torques after fault_t0."""
     if t < p.fault_t0:
@@ -161,7 +163,7 @@ def apply_faults(t, u, w, p):
     w[5] += (p.fault_torque_mult - 1.0) * tau[2] + p.fault_torque_add_3 * shape
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**KERNEL)
 def true_lumped_disturbances(x, u, w, p, out):
     """The disturbances the observers estimate: d_1 = (R_t1 f_Delta + d_f)/m and
     d_2 = R_r1 I^-1 (tau_Delta + d_tau) (Eqs. 4, 8, 9)."""
@@ -176,7 +178,7 @@ def true_lumped_disturbances(x, u, w, p, out):
         out[3 + i] = d2[i]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def measure(t, x, p, noise, k_ctrl, y):
     """Measurement y = [x (24), ship body accelerations (6), relative state (12)], with
     optional sensor noise on the helicopter position, velocity and attitude (one noise
@@ -193,7 +195,7 @@ def measure(t, x, p, noise, k_ctrl, y):
     relative_state(y, y, Y_REL)  # reads y[:N_X], writes y[Y_REL:Y_REL + 12]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@numba.njit(**INLINE)
 def state_event(x, p):
     """(status, info) of a plant state: ``diverged`` (info: first non-finite index),
     ``left_envelope`` (info: 6/7 tilt, INFO_DISTANCE distance) or ``running`` (info -1)."""
@@ -208,66 +210,56 @@ def state_event(x, p):
     return STATUS_RUNNING, -1
 
 
-def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
-             log, summary, work, ybuf):
-    """Integrate one run; fills ``log`` (rows at log_every) and ``summary`` (N_S).
+@numba.njit(**STEP)
+def sample(t, x, pt, noise, k_ctrl, ybuf, y):
+    """The controller's sample at t: the measurement (:func:`measure`) delayed by
+    ``pt.delay_steps`` control samples (ring buffer ``ybuf`` of delay + 1 rows; before the
+    first delayed sample exists the first one is repeated)."""
+    measure(t, x, pt, noise, k_ctrl, y)
+    delay = pt.delay_steps
+    if delay > 0:  # row indices, no views
+        r = k_ctrl % (delay + 1)
+        for i in range(N_Y):
+            ybuf[r, i] = y[i]
+        r = (k_ctrl - delay) % (delay + 1) if k_ctrl >= delay else 0
+        for i in range(N_Y):
+            y[i] = ybuf[r, i]
 
-    ``work`` (N_WORK, N_Y) and ``ybuf`` (delay + 1, N_Y) are scratch arrays from the batch
-    loop. Compiled without numba's runtime (``STEP_JIT``): the step loop allocates nothing
-    and its array views cost no reference counting.
+
+@numba.njit(**INLINE)
+def touched_down(x, pt, rel):
+    """Touchdown geometry: the true relative height is at most ``mission.z_touchdown``
+    (``rel`` receives the relative state of x)."""
+    relative_state(x, rel)
+    return rel[2] <= pt.z_td
+
+
+@numba.njit(**STEP)
+def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, summary, work):
+    """Steps k0 .. k0+n-1 of a run with the rotor inputs ``u`` held (ZOH): the one plant
+    step of the engine's loop and of the gym environment.
+
+    Per step k (t = t0 + k h): the disturbance w(t) (turbulence sample k // turb_every) and
+    the applied inputs (actuator faults); a log row every ``log_every`` steps; the events
+    (the initial state at k = 0, touchdown, the end of the duration at k = n_steps); RK4;
+    divergence and the envelope. ``u`` (7) is [T_m, T_t, a_s, b_s, Pi_1 (3)]; ``out`` the
+    controller output (phase, arming and diagnostics are read). Returns (status, info,
+    next k, rows logged, t_end); status is running unless the run ended in these steps.
     """
-    x, xn, k1, k2, k3, k4, xs = (work[0, :N_X], work[1, :N_X], work[2, :N_X], work[3, :N_X],
-                                 work[4, :N_X], work[5, :N_X], work[6, :N_X])
-    y = work[7]
-    u, ua = work[8, :7], work[9, :7]  # held and applied inputs
-    w, rel, dtrue = work[10, :6], work[11, :12], work[12, :6]
-    for i in range(N_X):
-        x[i] = x0[i]
-    u[:] = 0.0
-    w[:] = 0.0
-    delay = int(p.delay_steps)
-    summary[:] = np.nan
-    summary[S_STATUS] = STATUS_RUNNING
-    summary[S_PEAK_TM] = 0.0
-    for j in range(3):
-        summary[S_PEAK_TAU_X + j] = 0.0
-    n_log = 0
-    status = STATUS_RUNNING
-    k = 0
-    t = t0
-    descent_phase = False
-    for k in range(n_steps + 1):
+    x_n, k1, k2, k3, k4, xs = (work[1, :N_X], work[2, :N_X], work[3, :N_X], work[4, :N_X],
+                               work[5, :N_X], work[6, :N_X])
+    ua, w, rel, dtrue = work[9, :7], work[10, :6], work[11, :12], work[12, :6]
+    for k in range(k0, k0 + n):
         t = t0 + k * h
-        # -- digital controller (ZOH) --------------------------------------------
-        if k % ctrl_every == 0:
-            k_ctrl = k // ctrl_every
-            measure(t, x, p, noise, k_ctrl, y)
-            if delay > 0:  # ring buffer of the last delay + 1 samples (row indices, no views)
-                r = k_ctrl % (delay + 1)
-                for i in range(N_Y):
-                    ybuf[r, i] = y[i]
-                r = (k_ctrl - delay) % (delay + 1) if k_ctrl >= delay else 0
-                for i in range(N_Y):
-                    y[i] = ybuf[r, i]
-            control(t, c, y, p, u[:4], h * ctrl_every)  # noqa: F821 (bound by specialise)
-            for i in range(3):
-                u[4 + i] = c[C_PI + i] if c[C_PHASE] == 0.0 else 0.0
-            summary[S_PEAK_TM] = max(summary[S_PEAK_TM], abs(u[0]))
-            for j in range(3):
-                summary[S_PEAK_TAU_X + j] = max(summary[S_PEAK_TAU_X + j], abs(c[C_TAU_G + j]))
-        disturbance(t, p, turb, w)
+        disturbance(t, k, pt, turb, w)
         for i in range(7):
             ua[i] = u[i]
-        apply_faults(t, ua, w, p)
-        # -- logging -------------------------------------------------------------
-        logging = log_every > 0 and k % log_every == 0 and n_log < log.shape[0]
-        descent_phase = c[C_PHASE] >= 1.0
-        if logging or descent_phase:
+        apply_faults(t, ua, w, pt)
+        if log_every > 0 and k % log_every == 0 and n_log < log.shape[0]:
             relative_state(x, rel)
-        if logging:
             row = log[n_log]
             row[L_T] = t
-            row[L_PHASE] = c[C_PHASE]
+            row[L_PHASE] = out.phase
             for i in range(N_X):
                 row[L_X + i] = x[i]
             for i in range(12):
@@ -276,63 +268,140 @@ def _run_one(t0, x0, c, p, turb, noise, n_steps, h, ctrl_every, log_every,
                 row[L_U + i] = ua[i]
             for i in range(6):
                 row[L_W + i] = w[i]
-            true_lumped_disturbances(x, ua, w, p, dtrue)
+            true_lumped_disturbances(x, ua, w, pt, dtrue)
             for i in range(6):
                 row[L_TRUE_D + i] = dtrue[i]
-            d = c[C_ETA_D:C_DIAG_END]
-            for i in range(d.shape[0]):
-                row[L_DIAG + i] = d[i]
+            log_diagnostics(row, out, u, pt)
             n_log += 1
-        # -- events ----------------------------------------------------------------
         if k == 0:  # the initial state itself (dispersion can put it outside the envelope)
-            ev, info = state_event(x, p)
+            ev, info = state_event(x, pt)
             if ev != STATUS_RUNNING:
-                status = ev
-                summary[S_INFO] = info
-                break
-        if descent_phase and rel[2] <= p.z_td:
-            status = STATUS_TOUCHDOWN
+                return ev, info, k, n_log, t
+        if out.touchdown_armed and touched_down(x, pt, rel):
             summary[S_TD_T] = t
             summary[S_TD_X] = rel[0]
             summary[S_TD_Y] = rel[1]
             summary[S_TD_VZ] = rel[5]
             for i in range(3):
                 summary[S_TD_PHI + i] = rel[6 + i]
-            break
+            return STATUS_TOUCHDOWN, -1, k, n_log, t
         if k == n_steps:
-            break
-        # -- plant -----------------------------------------------------------------
+            return STATUS_RUNNING, -1, k + 1, n_log, t
         rk4_plant(t, x, (ua[0], ua[1], ua[2], ua[3], ua[4], ua[5], ua[6]),
-                  (w[0], w[1], w[2], w[3], w[4], w[5]), p, h, xn, k1, k2, k3, k4, xs)
-        ev, info = state_event(xn, p)
+                  (w[0], w[1], w[2], w[3], w[4], w[5]), pt, h, x_n, k1, k2, k3, k4, xs)
+        ev, info = state_event(x_n, pt)
         if ev == STATUS_RUNNING or ev == STATUS_LEFT_ENVELOPE:
             for i in range(N_X):
-                x[i] = xn[i]                   # a diverged run keeps its last finite state
+                x[i] = x_n[i]                  # a diverged run keeps its last finite state
         if ev != STATUS_RUNNING:
-            status = ev
+            return ev, info, k + 1, n_log, t + h
+    return STATUS_RUNNING, -1, k0 + n, n_log, t0 + (k0 + n) * h
+
+
+@numba.njit(**INLINE)
+def log_diagnostics(row, out, u, pt):
+    """The diagnostic columns of a log row: the controller's declared diagnostics and the
+    control-model torque tau_gamma (Eq. 4) of the held rotor inputs."""
+    tau = tau_gamma_of(u, pt)
+    for i in range(3):
+        row[L_DIAG + i] = out.eta_1d[i]
+        row[L_DIAG + 3 + i] = out.Pi_1[i]
+        row[L_DIAG + 6 + i] = tau[i]
+        row[L_DIAG + 15 + i] = out.d_hat_f[i]
+        row[L_DIAG + 18 + i] = out.d_hat_t[i]
+    for i in range(6):
+        row[L_DIAG + 9 + i] = out.s[i]
+
+
+def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_every,
+             log, summary, work, ybuf, out):
+    """Integrate one run; fills ``log`` (rows at log_every) and ``summary`` (N_S).
+
+    The controller sees the nominal record ``pn``, the user-gains record ``user`` and its
+    measurement; it writes its output record ``out`` and keeps its own state in ``c``.
+    The plant runs on the truth record ``pt``. ``work`` (N_WORK, N_Y) and ``ybuf``
+    (delay + 1, N_Y) are scratch arrays of the batch loop. Compiled without numba's
+    runtime (``core.jit.STEP``): the step loop allocates nothing and its array views cost
+    no reference counting.
+    """
+    x, y, u = work[0, :N_X], work[7], work[8, :7]  # plant state, measurement, held inputs
+    for i in range(N_X):
+        x[i] = x0[i]
+    u[:] = 0.0
+    reset_control_out(out)
+    summary[:] = np.nan
+    summary[S_STATUS] = STATUS_RUNNING
+    summary[S_PEAK_TM] = 0.0
+    summary[S_SAT_TIME] = 0.0
+    for j in range(3):
+        summary[S_PEAK_TAU_X + j] = 0.0
+    T_s = h * ctrl_every
+    n_log = 0
+    k = 0
+    status = STATUS_RUNNING
+    t_end = t0
+    while k <= n_steps:
+        # -- digital controller (ZOH): sample, control, hold -------------------------------
+        t = t0 + k * h
+        sample(t, x, pt, noise, k // ctrl_every, ybuf, y)
+        control(t, c, y, pn, user, out)  # noqa: F821 (bound by specialise)
+        for i in range(4):
+            u[i] = out.u[i]
+        for i in range(3):
+            u[4 + i] = out.Pi_1[i] if out.phase == PHASE_APPROACH else 0.0
+        if out.phase != PHASE_APPROACH and np.isnan(summary[S_T_SWITCH]):
+            summary[S_T_SWITCH] = t
+        if out.saturated:
+            summary[S_SAT_TIME] += T_s
+        summary[S_PEAK_TM] = max(summary[S_PEAK_TM], abs(u[0]))
+        tau = tau_gamma_of(u, pt)
+        for j in range(3):
+            summary[S_PEAK_TAU_X + j] = max(summary[S_PEAK_TAU_X + j], abs(tau[j]))
+        status, info, k, n_log, t_end = advance(k, min(ctrl_every, n_steps + 1 - k), t0, h,
+                                                n_steps, x, u, out, pt, turb, log_every, log,
+                                                n_log, summary, work)
+        if status != STATUS_RUNNING:
             summary[S_INFO] = info
-            t = t + h
             break
     if status == STATUS_RUNNING:
-        status = STATUS_COMPLETED if p.mission == MISSION_APPROACH else STATUS_TIMEOUT
+        status = STATUS_COMPLETED if pt.mission == MISSION_APPROACH else STATUS_TIMEOUT
+        t_end = t0 + n_steps * h
     summary[S_STATUS] = status
-    summary[S_T_END] = t
-    summary[S_T_SWITCH] = c[C_T_SWITCH]
-    summary[S_SAT_TIME] = c[C_SAT]
+    summary[S_T_END] = t_end
     return n_log
+
+
+@numba.njit(**INLINE)
+def reset_control_out(out):
+    """The controller output at the start of a run: zeros, phase 0, touchdown armed."""
+    for i in range(4):
+        out.u[i] = 0.0
+    for i in range(3):
+        out.Pi_1[i] = 0.0
+        out.eta_1d[i] = 0.0
+        out.d_hat_f[i] = 0.0
+        out.d_hat_t[i] = 0.0
+    for i in range(6):
+        out.s[i] = 0.0
+    out.phase = PHASE_APPROACH
+    out.touchdown_armed = True
+    out.saturated = False
 
 
 N_WORK = 13  # rows of the per-run scratch array of _run_one
 
 
-def _run_batch(t0, X0, C, P, turb, noise, n_steps, h, ctrl_every, log_every,
-               logs, summaries, n_logged):
-    """Runs i = 0..n-1 of a batch, one after another; logs may have 0 rows (no logging)."""
+def _run_batch(t0, X0, C, PT, pn, user, turb, noise, n_steps, h, ctrl_every, log_every,
+               logs, summaries, n_logged, outs):
+    """Runs i = 0..n-1 of a batch, one after another; logs may have 0 rows (no logging).
+
+    ``outs``: one controller output record (``CONTROL_OUT_DTYPE``) per run, left as each
+    run's controller last wrote it."""
     work = np.empty((N_WORK, N_Y))
     for i in range(X0.shape[0]):
-        ybuf = np.empty((int(P[i].delay_steps) + 1, N_Y))
-        n_logged[i] = run_one(t0, X0[i], C[i], P[i], turb[i], noise[i], n_steps, h,  # noqa: F821 (bound by specialise)
-                               ctrl_every, log_every, logs[i], summaries[i], work, ybuf)
+        ybuf = np.empty((PT[i].delay_steps + 1, N_Y))
+        n_logged[i] = run_one(t0, X0[i], C[i], PT[i], pn, user, turb[i], noise[i], n_steps, h,  # noqa: F821 (bound by specialise)
+                              ctrl_every, log_every, logs[i], summaries[i], work, ybuf, outs[i])
 
 
 def make_rk4(f):
@@ -347,10 +416,9 @@ def make_rk4(f):
     return step
 
 
-rk4_plant = numba.njit(**FAST_JIT)(specialise(_rk4_step, f=plant_rhs))  # cascade.FAST_JIT
-_JIT = dict(cache=True, nogil=True, error_model="numpy")
-run_batch = numba.njit(**_JIT)(specialise(
-    _run_batch, run_one=numba.njit(**STEP_JIT)(specialise(_run_one, control=builtin_control))))
+rk4_plant = numba.njit(**FAST)(specialise(_rk4_step, f=plant_rhs))
+run_batch = numba.njit(**KERNEL)(specialise(
+    _run_batch, run_one=numba.njit(**STEP)(specialise(_run_one, control=builtin_control))))
 _USER_KERNELS = {}
 
 
@@ -360,6 +428,7 @@ def batch_kernel(control=None):
         return run_batch
     if control not in _USER_KERNELS:
         # with numba's runtime: a user's controller may allocate (callees inherit the flag)
-        one = numba.njit(nogil=True, error_model="numpy")(specialise(_run_one, control=control))
-        _USER_KERNELS[control] = numba.njit(nogil=True, error_model="numpy")(specialise(_run_batch, run_one=one))
+        jit = dict(nogil=True, error_model="numpy")
+        one = numba.njit(**jit)(specialise(_run_one, control=control))
+        _USER_KERNELS[control] = numba.njit(**jit)(specialise(_run_batch, run_one=one))
     return _USER_KERNELS[control]

@@ -111,19 +111,14 @@ def write_netcdf(dataset, path):
         dataset.to_netcdf(tmp)
 
 
-def save_run(result, out_dir, summary=None):
+def save_run(result, out_dir, summary):
     """Write ``scenario.toml``, ``timeseries.nc`` and ``summary.json`` (last) into ``out_dir``.
 
-    ``summary`` defaults to ``metrics.run_summary(result)`` for a single run and to
-    ``{"runs": [...]}`` for a batch. Returns the written paths by name.
+    ``summary``: the summary.json content (``experiments.metrics.run_summary``).
+    Returns the written paths by name.
     """
-    from shipland.experiments.metrics import run_summary
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    if summary is None:
-        summary = (run_summary(result) if result.n_runs == 1
-                   else {"runs": [run_summary(result, i) for i in range(result.n_runs)]})
     paths = {"scenario": out_dir / "scenario.toml", "timeseries": out_dir / "timeseries.nc",
              "summary": out_dir / "summary.json"}
     atomic_write_text(paths["scenario"], result.scenario.to_toml())

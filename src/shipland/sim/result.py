@@ -4,7 +4,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shipland.sim import layout as L
+from shipland.core import layout as L
+from shipland.sim.realize import DRAW_NAMES
 
 INFO_TEXT = {L.INFO_DISTANCE: "relative distance beyond envelope.max_distance"}
 
@@ -16,6 +17,10 @@ class SimResult:
     summaries : (n_runs, N_S) run summaries (``layout.S_*``).
     logs : (n_runs, n_rows, N_LOG) time series at the log rate (``layout.LOG_NAMES``);
         rows past ``n_logged[i]`` are unused (the run ended earlier).
+    truth : (n_runs,) truth records (``sim.records.TRUTH_DTYPE``) the plant ran on.
+    nominal : the nominal record (``NOMINAL_DTYPE``) every run's controller was given.
+    draws : (n_runs, len(DRAW_NAMES)) each run's truth draws (``truth_draws``).
+    controller_state, control_out : each run's controller state and output at its end.
     """
 
     scenario: object
@@ -24,8 +29,11 @@ class SimResult:
     summaries: np.ndarray
     logs: np.ndarray
     n_logged: np.ndarray
-    params: np.ndarray
+    truth: np.ndarray
+    nominal: object
+    draws: np.ndarray
     controller_state: np.ndarray
+    control_out: np.ndarray
 
     @property
     def n_runs(self):
@@ -65,6 +73,10 @@ class SimResult:
                     and max(abs(td["phi"]), abs(td["theta"]), abs(td["psi"]))
                     <= np.radians(m.max_attitude_deg))
 
+    def truth_draws(self, i=0):
+        """Run i's uncertainty draws, {name: value} (``sim.realize.DRAW_NAMES``)."""
+        return {k: float(v) for k, v in zip(DRAW_NAMES, self.draws[i])}
+
     def series(self, name, i=0):
         """One logged channel of run i (valid rows only)."""
         return self.logs[i, :self.n_logged[i], L.LOG_NAMES.index(name)]
@@ -84,9 +96,7 @@ class SimResult:
             if name != "t":
                 ds[name] = (("run", "time"), data[:, :, j])
         ds["status"] = ("run", [self.status(i) for i in range(self.n_runs)])
-        for j, name in enumerate(("status_code", "t_end", "info", "td_time", "td_x", "td_y", "td_vz",
-                                  "td_phi", "td_theta", "td_psi", "t_switch", "peak_T_m",
-                                  "peak_tau_x", "peak_tau_y", "peak_tau_z", "saturated_time")):
+        for j, name in enumerate(L.SUMMARY_NAMES):
             ds[name] = ("run", self.summaries[:, j])
         ds.attrs.update(scenario=self.scenario.name, root_seed=self.root_seed,
                         scenario_toml=self.scenario.to_toml(), time_units="s")

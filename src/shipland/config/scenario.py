@@ -14,11 +14,15 @@ from pathlib import Path
 import numpy as np
 
 from shipland.control.observers import observer_gain_errors
-from shipland.experiments.schema import ScenarioError, build, section, spec, to_dict, to_toml
+from shipland.config.schema import ScenarioError, build, section, spec, table, to_dict, to_toml
+from shipland.disturbances.turbulence import DEFAULT_L, DEFAULT_V_WIND
+from shipland.disturbances.wind import (PAPER_WIND_BASE_CONDITION_1, PAPER_WIND_C,
+                                        PAPER_WIND_OMEGA)
 from shipland.models.ship import SEA_STATES, SeaState, consistent_rates
-from shipland.sim import layout as L
+from shipland.core import layout as L
 
 PI8 = math.pi / 8
+SS2 = SEA_STATES[2]  # Table 2, sea state 2: the defaults of a custom sea
 POS = dict(lo=0.0, lo_open=True)
 NONNEG = dict(lo=0.0)
 
@@ -53,12 +57,12 @@ class HelicopterSpec:
 
 @dataclass(frozen=True)
 class SeaSpec:
-    heave_amplitude: float = spec(0.137, "m", "custom sea: heave displacement amplitude", **NONNEG)
-    roll_amplitude_deg: float = spec(0.216, "deg", "custom sea: roll amplitude", **NONNEG)
-    pitch_amplitude_deg: float = spec(0.399, "deg", "custom sea: pitch amplitude", **NONNEG)
-    heave_frequency_hz: float = spec(0.082, "Hz", "custom sea: heave frequency", **POS)
-    roll_frequency_hz: float = spec(0.114, "Hz", "custom sea: roll frequency", **POS)
-    pitch_frequency_hz: float = spec(0.086, "Hz", "custom sea: pitch frequency", **POS)
+    heave_amplitude: float = spec(SS2.heave_amplitude, "m", "custom sea: heave displacement amplitude", **NONNEG)
+    roll_amplitude_deg: float = spec(SS2.roll_amplitude_deg, "deg", "custom sea: roll amplitude", **NONNEG)
+    pitch_amplitude_deg: float = spec(SS2.pitch_amplitude_deg, "deg", "custom sea: pitch amplitude", **NONNEG)
+    heave_frequency_hz: float = spec(SS2.heave_frequency_hz, "Hz", "custom sea: heave frequency", **POS)
+    roll_frequency_hz: float = spec(SS2.roll_frequency_hz, "Hz", "custom sea: roll frequency", **POS)
+    pitch_frequency_hz: float = spec(SS2.pitch_frequency_hz, "Hz", "custom sea: pitch frequency", **POS)
 
 
 @dataclass(frozen=True)
@@ -87,9 +91,9 @@ class ShipSpec:
 
 @dataclass(frozen=True)
 class WindSpec:
-    steady: float = spec(0.5, "N, N m", "steady wind (Sec. 5): 0.5 condition 1, 1.0 condition 2", **NONNEG)
-    cosine: tuple = spec([0.04, 0.05, 0.03], "N, N m", "cosine amplitudes of the Sec. 5 profile", n=3, lo=0.0)
-    omega: float = spec(0.5, "rad/s", "cosine frequency of the Sec. 5 profile", **NONNEG)
+    steady: float = spec(PAPER_WIND_BASE_CONDITION_1, "N, N m", "steady wind (Sec. 5): 0.5 condition 1, 1.0 condition 2", **NONNEG)
+    cosine: tuple = spec(list(PAPER_WIND_C), "N, N m", "cosine amplitudes of the Sec. 5 profile", n=3, lo=0.0)
+    omega: float = spec(PAPER_WIND_OMEGA, "rad/s", "cosine frequency of the Sec. 5 profile", **NONNEG)
     force_scale: float = spec(1.0, "", "factor on the steady profile in the force channels", **NONNEG)
     torque_scale: float = spec(1.0, "", "factor on the steady profile in the torque channels", **NONNEG)
     gust_amplitude: float = spec(0.0, "N, N m", "peak of a discrete 1-cosine gust (0 = off)", **NONNEG)
@@ -102,8 +106,8 @@ class WindSpec:
 class TurbulenceSpec:
     enabled: bool = spec(True, "", "add shaping-filter turbulence (Sec. 5)")
     sigma: tuple = spec([2.0] * 6, "N, N m", "intensities sigma for [x, y, z, phi, theta, psi]", n=6, lo=0.0)
-    length_scale: tuple = spec([23.0, 3.0, 23.0, 23.0, 3.0, 23.0], "m", "turbulence length scales L_i", n=6, lo=0.0, lo_open=True)
-    V_wind: float = spec(10.0, "m/s", "V_wind in q = V_wind / L", **POS)
+    length_scale: tuple = spec(list(DEFAULT_L), "m", "turbulence length scales L_i", n=6, lo=0.0, lo_open=True)
+    V_wind: float = spec(DEFAULT_V_WIND, "m/s", "V_wind in q = V_wind / L", **POS)
     normalization: str = spec("std", "", "'std': output std = sigma; 'paper': literal gain sigma sqrt(q)",
                               choices=("std", "paper"))
     translational_scale: float = spec(1.0, "", "factor on the force channels", **NONNEG)
@@ -204,6 +208,8 @@ class ControlSpec:
     finite_time: FiniteTimeSpec = section(FiniteTimeSpec)
     adaptive_smc: AdaptiveSMCSpec = section(AdaptiveSMCSpec)
     open_loop_u: tuple = spec([0.0, 0.0, 0.0, 0.0], "N, N, rad, rad", "open-loop rotor inputs; all 0 = hover trim", n=4)
+    user: dict = table("gains of a user controller: name = number or list of numbers, passed to "
+                       "it as a record (docs/controllers.md); unused by the built-in laws")
 
 
 @dataclass(frozen=True)
@@ -289,10 +295,16 @@ class Scenario:
     def n_steps(self):
         return int(round(self.sim.duration / self.sim.dt))
 
+    @property
+    def turb_every(self):
+        """Integration steps per turbulence sample (1/dt is a whole multiple of its rate)."""
+        return max(1, int(round(1.0 / (self.sim.dt * self.turbulence.rate_hz))))
+
     def sea_state(self):
         s = self.ship.sea_state
         if s == "calm":
-            return SeaState(0.0, 0.0, 0.0, 0.082, 0.114, 0.086)
+            return SeaState(0.0, 0.0, 0.0, SS2.heave_frequency_hz, SS2.roll_frequency_hz,
+                            SS2.pitch_frequency_hz)
         if s == "custom":
             c = self.ship.sea
             return SeaState(c.heave_amplitude, c.roll_amplitude_deg, c.pitch_amplitude_deg,
@@ -380,9 +392,13 @@ def _disturbance_errors(sc):
     errors = []
     s, w, f, nz = sc.sim, sc.wind, sc.faults, sc.noise
     rate = 1.0 / s.dt
-    if sc.turbulence.enabled and sc.turbulence.rate_hz > rate:
+    ratio = rate / sc.turbulence.rate_hz
+    if sc.turbulence.enabled and sc.turbulence.rate_hz > rate * (1 + 1e-9):
         errors.append(f"turbulence.rate_hz: {sc.turbulence.rate_hz:g} Hz exceeds the integration rate "
                       f"1/sim.dt = {rate:g} Hz")
+    elif sc.turbulence.enabled and not abs(ratio - round(ratio)) <= 1e-9 * ratio:
+        errors.append(f"turbulence.rate_hz: {sc.turbulence.rate_hz:g} Hz must be the integration rate "
+                      f"1/sim.dt = {rate:g} Hz divided by a whole number (got {ratio:.6g})")
     if w.gust_amplitude > 0 and not w.gust_start < s.duration:
         errors.append(f"wind.gust_start: {w.gust_start:g} s is not inside sim.duration = {s.duration:g} s, "
                       f"so wind.gust_amplitude = {w.gust_amplitude:g} would never act")
@@ -483,7 +499,7 @@ def structural_errors(sc):
 # --------------------------------------------------------------------------------------
 
 def scenario_dir():
-    return resources.files("shipland.experiments") / "scenarios"
+    return resources.files("shipland.config") / "scenarios"
 
 
 def list_scenarios():
@@ -599,94 +615,3 @@ def to_state(sc, varrho):
         Omega_2[1] += r[2]
     x0 = np.concatenate([ini.xi_1, ini.V_1, eta_1, ini.Omega_1, ini.xi_2, eta_2, V_2, Omega_2])
     return x0.astype(float), zeta, vartheta
-
-
-def set_phases(r, varrho, ship_phases):
-    """The per-run phases of a parameter record: waves varrho_1..3 and ship disturbances."""
-    for i, ph in enumerate(varrho, start=1):
-        r[f"varrho_{i}"] = ph
-    for i, ph in enumerate(ship_phases, start=1):
-        r[f"dship_phase_{i}"] = ph
-
-
-def pack_params(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
-    """The parameter record (``PARAM_DTYPE``) of a scenario for given wave phases."""
-    from shipland.models.helicopter import hover_trim
-
-    r = np.zeros(1, dtype=L.PARAM_DTYPE).view(np.recarray)[0]
-    h, s, w, c, mi = sc.helicopter, sc.ship, sc.wind, sc.control, sc.mission
-    for name in ("m", "I_x", "I_y", "I_z", "M_a", "L_b", "l_m", "h_m", "l_t", "h_t",
-                 "C_m", "D_m", "C_t", "D_t", "g"):
-        r[name] = getattr(h, name)
-    for name in ("m_11", "m_22", "m_33", "d_11", "d_22", "d_33", "T_x", "T_y", "T_z"):
-        r[name] = getattr(s, name)
-    sea = sc.sea_state()
-    for i, (z, th) in enumerate(zip(sea.zeta(), sea.vartheta()), start=1):
-        r[f"zeta_{i}"], r[f"vartheta_{i}"] = z, th
-    for name, v in zip(("d_t1", "d_t2", "d_t3", "d_s1", "d_s2", "d_s3"), s.disturbance_amplitude):
-        r[name] = v
-    r["dship_omega"] = s.disturbance_omega
-    set_phases(r, varrho, ship_phases)
-    r["wind_base"] = w.steady
-    r["wind_c1"], r["wind_c2"], r["wind_c3"] = w.cosine
-    r["wind_omega"] = w.omega
-    r["wind_force_scale"], r["wind_torque_scale"] = w.force_scale, w.torque_scale
-    r["gust_amplitude"], r["gust_duration"], r["gust_start"] = w.gust_amplitude, w.gust_duration, w.gust_start
-    for i, v in enumerate(w.gust_direction):
-        r[f"gust_dir_{i}"] = v
-    r["turb_rate"] = sc.turbulence.rate_hz
-    # control
-    r["law"] = L.LAWS[c.law]
-    r["ideal_outer_loop"] = c.fidelity == "ideal-outer-loop"
-    robust = c.fidelity == "robust"
-    r["guard"] = robust
-    r["guard_Pi13_min"] = c.guard.Pi13_min_g * h.g
-    r["guard_tilt_max"] = math.radians(c.guard.tilt_max_deg)
-    r["limits"] = robust
-    r["T_m_min"], r["T_m_max"] = c.limits.T_m_min, c.limits.T_m_max
-    r["T_t_min"], r["T_t_max"] = -c.limits.T_t_max, c.limits.T_t_max
-    r["flap_max"] = math.radians(c.limits.flap_max_deg)
-    r["x_d"], r["y_d"], r["z_d"] = c.xi_d
-    r["psi_1d"] = c.psi_1d
-    # constants of every control step, evaluated once (three C-library calls per step fewer)
-    r["tan_guard_tilt"] = math.tan(r["guard_tilt_max"])
-    r["sin_psi_1d"], r["cos_psi_1d"] = math.sin(c.psi_1d), math.cos(c.psi_1d)
-    r["filter_literal"] = c.filter_reference == "literal"
-    r["omega_n"], r["Lambda_f"], r["p_d"] = c.omega_n, c.Lambda, c.observer.p_d
-    for i in range(8):
-        j = i + 1
-        r[f"alpha_{j}"], r[f"beta_{j}"] = c.alpha[i], c.beta[i]
-        r[f"ea_{j}"] = c.m[i] / c.n[i]
-        r[f"eb_{j}"] = c.p[i] / c.q[i]
-        if j % 2 == 1:
-            r[f"ec_{j}"] = c.q[i] / c.p[i]
-    for i in range(4):
-        r[f"varpi_{i + 1}"] = c.varpi[i]
-        r[f"k_alpha_{i + 1}"] = c.finite_time.k_alpha[i]
-        r[f"k_beta_{i + 1}"] = c.finite_time.k_beta[i]
-        r[f"asmc_c_{i + 1}"] = c.adaptive_smc.c[i]
-    for j in range(1, 13):
-        r[f"lambda_{j}"] = getattr(c.observer, f"lambda_{j}")
-    r["ft_gamma"], r["ft_rho"] = c.finite_time.gamma, c.finite_time.rho
-    a = c.adaptive_smc
-    r["asmc_phi"], r["asmc_gamma_k"], r["asmc_k0"], r["asmc_use_d_hat"] = a.phi, a.gamma_k, a.k0, a.use_d_hat
-    # mission and envelope
-    r["mission"] = L.MISSIONS[mi.mode]
-    r["switch_mode"] = L.SWITCH_HOVER if mi.switch == "hover" else L.SWITCH_TIME
-    r["t_switch"] = mi.t_switch
-    r["hover_pos_tol"], r["hover_vel_tol"] = mi.hover_position_tol, mi.hover_velocity_tol
-    r["hover_att_tol"], r["z_td"] = mi.hover_attitude_tol, mi.z_touchdown
-    r["max_tilt"] = math.radians(sc.envelope.max_tilt_deg)
-    r["max_distance"] = sc.envelope.max_distance
-    f = sc.faults
-    r["fault_t0"], r["fault_thrust_mult"], r["fault_thrust_add"] = f.start, f.thrust_mult, f.thrust_add
-    r["fault_torque_mult"] = f.torque_mult
-    r["fault_torque_add_1"], r["fault_torque_add_2"], r["fault_torque_add_3"] = f.torque_add
-    r["fault_omega"] = f.omega
-    r["delay_steps"] = int(round(sc.noise.delay * sc.sim.control_rate_hz))
-    u_open = np.array(c.open_loop_u, dtype=float)
-    if c.law == "open-loop" and not np.any(u_open):
-        u_open = hover_trim(r)[0]
-    for i in range(4):
-        r[f"u_open_{i}"] = u_open[i]
-    return r

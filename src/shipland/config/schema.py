@@ -7,8 +7,10 @@ length) as one line naming the dotted key, the value and the rule.
 """
 
 import math
+import re
 import typing
 from dataclasses import MISSING, dataclass, field, fields, is_dataclass
+from types import MappingProxyType
 
 
 class ScenarioError(ValueError):
@@ -36,8 +38,76 @@ def section(cls):
     return field(default_factory=cls)
 
 
+TABLE_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
+TABLE_MAX_ITEMS = 256   # keys of a free table
+TABLE_MAX_LIST = 1024   # numbers in one list value
+
+
+def table(doc=""):
+    """A free table of named numbers (or lists of numbers), e.g. a user controller's gains.
+
+    Stored read-only (``types.MappingProxyType``) with float values / tuples of floats.
+    """
+    meta = dict(unit="", doc=doc, lo=None, hi=None, lo_open=False, hi_open=False,
+                choices=None, n=None, integer=False, kind="table")
+    return field(default_factory=lambda: MappingProxyType({}), metadata=meta)
+
+
+def _number_error(key, v):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return f"{key}: {short(v)} is not allowed: expected a finite number"
+    if (isinstance(v, int) and abs(v) > 1e308) or not math.isfinite(v):
+        return f"{key}: {short(v)} is not allowed: expected a finite number"
+    return None
+
+
+def _check_table(key, value, errors):
+    if not isinstance(value, dict):
+        errors.append(f"{key}: {short(value)} is not allowed: expected a table of numbers")
+        return None
+    if len(value) > TABLE_MAX_ITEMS:
+        errors.append(f"{key}: {len(value)} keys; at most {TABLE_MAX_ITEMS} are allowed")
+        return None
+    out, ok = {}, True
+    for k, v in value.items():
+        where = f"{key}.{short(k, 40)}"
+        if not TABLE_KEY.match(str(k)):
+            errors.append(f"{where}: not a valid name (letters, digits and _, not starting with "
+                          f"a digit, at most 64 characters)")
+            ok = False
+            continue
+        if isinstance(v, list):
+            if not 1 <= len(v) <= TABLE_MAX_LIST:
+                errors.append(f"{where}: a list of 1 to {TABLE_MAX_LIST} numbers is expected "
+                              f"(got {len(v)})")
+                ok = False
+                continue
+            bad = [m for m in (_number_error(f"{where}[{i}]", x) for i, x in enumerate(v)) if m]
+            if bad:
+                errors.append(bad[0])
+                ok = False
+                continue
+            out[k] = tuple(float(x) for x in v)
+        else:
+            m = _number_error(where, v)
+            if m:
+                errors.append(m)
+                ok = False
+                continue
+            out[k] = float(v)
+    return MappingProxyType(out) if ok else None
+
+
+def short(value, limit=80):
+    """``repr(value)``, cut to ``limit`` characters (error lines stay short)."""
+    r = repr(value)
+    return r if len(r) <= limit else r[:limit - 12] + "...(cut)" + r[-4:]
+
+
 def rule_text(meta):
     """Human-readable allowed range of a field (also used by docs/scenarios.md)."""
+    if meta.get("kind") == "table":
+        return "table of name = number or list of numbers"
     if meta["choices"] is not None:
         return "one of " + ", ".join(repr(c) for c in meta["choices"])
     if meta.get("kind") == "bool":
@@ -118,6 +188,10 @@ def build(cls, data, prefix, errors):
         if is_dataclass(hints[f.name]):
             values[f.name] = build(hints[f.name], data.get(f.name, {}), key, errors)
             continue
+        if f.metadata.get("kind") == "table":
+            v = _check_table(key, data[f.name], errors) if f.name in data else None
+            values[f.name] = v if v is not None else MappingProxyType({})
+            continue
         default = f.default if f.default is not MISSING else None
         if f.name not in data:
             values[f.name] = default
@@ -132,6 +206,8 @@ def to_dict(obj):
     out = {}
     for f in fields(obj):
         v = getattr(obj, f.name)
+        if isinstance(v, MappingProxyType):
+            v = {k: list(x) if isinstance(x, tuple) else x for k, x in v.items()}
         out[f.name] = to_dict(v) if is_dataclass(v) else (list(v) if isinstance(v, tuple) else v)
     return out
 
@@ -144,7 +220,7 @@ def iter_fields(cls, prefix=""):
         if is_dataclass(hints[f.name]):
             yield from iter_fields(hints[f.name], key)
         else:
-            yield key, f.default, f.metadata
+            yield key, ({} if f.metadata.get("kind") == "table" else f.default), f.metadata
 
 
 def _toml_value(v):
@@ -167,5 +243,5 @@ def to_toml(d, prefix=""):
     return "\n".join(lines)
 
 
-__all__ = ["ScenarioError", "spec", "section", "build", "to_dict", "to_toml", "iter_fields",
+__all__ = ["ScenarioError", "spec", "section", "table", "short", "build", "to_dict", "to_toml", "iter_fields",
            "rule_text", "dataclass"]

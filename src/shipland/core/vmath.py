@@ -2,7 +2,7 @@
 
 ``sin3(a, b, c)`` returns ``(sin a, sin b, sin c)``; likewise ``cos3``, ``exp3`` and
 ``log3``. Compiled, each is one call of libmvec's 4-wide AVX2 function (``_ZGVdN4v_sin``,
-...; the fourth lane is unused) where ``shipland.simd.SIMD`` says the machine allows it,
+...; the fourth lane is unused) where ``shipland.core.simd.SIMD`` says the machine allows it,
 else three scalar C-library calls. A special argument (log of 0, a NaN) sends its lane to
 glibc's scalar function inside the call, so callers keep zeros away from ``log3``. In
 Python (``backend="python"``) they are numpy's functions (NaN, not an exception, for
@@ -26,7 +26,7 @@ import numpy as np
 from numba import types
 from numba.extending import intrinsic, overload
 
-from shipland.simd import SIMD
+from shipland.core.simd import SIMD
 
 __all__ = ["SIMD", "cos3", "exp3", "log3", "sin3"]
 

@@ -1,0 +1,1 @@
+"""Scenario configuration: validated TOML into frozen dataclasses, shipped scenarios, docs."""

@@ -1,0 +1,76 @@
+"""Per-run realisations: seeds, the truth record with this run's uncertainty draws, the
+initial state, turbulence and sensor noise.
+
+Randomness: run ``i`` of root seed ``S`` gets ``SeedSequence(S, spawn_key=(i,))``, the
+same child as ``SeedSequence(S).spawn(N)[i]`` for any N. Its children are the
+independent streams for waves, turbulence, sensor noise, dispersion and ship
+disturbances. So run i is identical whatever the batch size, chunking or workers.
+
+Truth and nominal: the ``helicopter`` section is the nominal model. The uncertainty draws
+of ``[dispersion]`` multiply fields of the **truth** record only (``TRUTH_DRAWS``); the
+controller keeps the nominal record (``records.pack_nominal``). Each run's draws are
+returned with it, under the names ``DRAW_NAMES``, and recorded with the run.
+"""
+
+import numpy as np
+
+from shipland.config.scenario import to_state
+from shipland.disturbances.turbulence import turbulence_realization
+from shipland.sim.records import pack_truth, set_phases
+
+STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = range(5)
+
+#: (dispersion key, truth fields each multiplied by its own factor 1 + U(-1, 1) pct/100),
+#: in the order they are drawn
+TRUTH_DRAWS = (("mass_pct", ("m",)), ("inertia_pct", ("I_x", "I_y", "I_z")),
+               ("rotor_pct", ("C_m", "D_m", "C_t", "D_t", "M_a", "L_b")))
+DRAW_NAMES = tuple(f"{name}_factor" for _, names in TRUTH_DRAWS for name in names)
+
+
+def run_seed(root_seed, run):
+    """The SeedSequence of run ``run`` under ``root_seed``."""
+    return np.random.SeedSequence(int(root_seed), spawn_key=(int(run),))
+
+
+def realize(sc, run, root_seed=None, base=None):
+    """Per-run kernel inputs: (truth record, x0, turbulence (n, 6), noise (n, 9), draws).
+
+    ``base``: ``pack_truth(sc)`` if the caller already has it (a batch packs it once).
+    ``draws``: float64 array of this run's truth draws, in the order of ``DRAW_NAMES``
+    (all 1 without uncertainty).
+    """
+    root_seed = sc.sim.seed if root_seed is None else root_seed
+    streams = [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(5)]
+    varrho = (streams[STREAM_WAVES].uniform(0.0, 2 * np.pi, 3) if sc.ship.random_phases
+              else np.array(sc.ship.phases, dtype=float))
+    ship_phases = streams[STREAM_SHIP].uniform(0.0, 2 * np.pi, 6)
+    pt = (pack_truth(sc) if base is None else base).copy()
+    set_phases(pt, varrho, ship_phases)
+    x0 = to_state(sc, varrho)[0]
+    d = sc.dispersion
+    g = streams[STREAM_DISPERSION]
+    x0[0:3] += g.normal(0.0, 1.0, 3) * d.initial_position_std
+    x0[3:6] += g.normal(0.0, 1.0, 3) * d.initial_velocity_std
+    x0[6:9] += g.normal(0.0, 1.0, 3) * d.initial_attitude_std
+    draws = []
+    for key, names in TRUTH_DRAWS:
+        factors = 1.0 + g.uniform(-1.0, 1.0, len(names)) * getattr(d, key) / 100.0
+        for name, f in zip(names, factors):
+            pt[name] *= f
+            draws.append(f)
+    tu = sc.turbulence
+    if tu.enabled and any(tu.sigma):
+        scale = np.array([tu.translational_scale] * 3 + [tu.rotational_scale] * 3)
+        turb = turbulence_realization(streams[STREAM_TURBULENCE], sc.sim.duration, tu.rate_hz,
+                                      np.array(tu.sigma) * scale, tu.length_scale, tu.V_wind,
+                                      tu.normalization)
+    else:
+        turb = np.zeros((0, 6))
+    nz = sc.noise
+    if nz.position_std > 0 or nz.velocity_std > 0 or nz.attitude_std > 0:
+        n = int(round(sc.sim.duration * sc.sim.control_rate_hz)) + 2
+        std = np.repeat([nz.position_std, nz.velocity_std, nz.attitude_std], 3)
+        noise = streams[STREAM_NOISE].standard_normal((n, 9)) * std
+    else:
+        noise = np.zeros((0, 9))
+    return pt, x0, turb, noise, np.array(draws, dtype=float)

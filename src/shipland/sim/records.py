@@ -1,0 +1,191 @@
+"""The parameter records the kernels read: a **truth** record for the plant and a
+**nominal** record for the controller, both packed from a validated Scenario.
+
+* ``TRUTH_DTYPE`` (``pt``): what the world is in this run: the helicopter's true
+  parameters (the ``helicopter`` section times the run's uncertainty draws,
+  ``shipland.sim.realize``), ship, sea, wind and turbulence, actuator faults, sensor
+  delay, the touchdown and envelope events, and the plant mode (ideal outer loop).
+* ``NOMINAL_DTYPE`` (``pn``): what the controller is designed with: the nominal
+  helicopter model (the ``helicopter`` section as written), its sample period ``T_s``,
+  gains, limits, guard and mission logic. The engine hands only this record (and the
+  user-gains record of ``[control.user]``) to a controller, never the truth record.
+
+Fields are read in the kernels as ``p.m``, ``p.alpha_1``...; the helicopter fields of
+both records are the fields of ``config.scenario.HelicopterSpec`` (listed once, there).
+Enumerations and flags are integer and boolean fields.
+"""
+
+import math
+from dataclasses import fields
+
+import numpy as np
+
+from shipland.config.scenario import HelicopterSpec, ShipSpec
+from shipland.core import layout as L
+
+F8, I8, B1 = np.float64, np.int64, np.bool_
+
+HELI_FIELDS = tuple(f.name for f in fields(HelicopterSpec))
+SHIP_FIELDS = tuple(f.name for f in fields(ShipSpec)  # Table 1: m_11 .. T_z
+                    if f.type is float and f.name != "disturbance_omega")
+
+_TRUTH = (
+    [(n, F8) for n in HELI_FIELDS]
+    + [(n, F8) for n in SHIP_FIELDS]
+    + [(f"{q}_{i}", F8) for q in ("zeta", "vartheta", "varrho") for i in (1, 2, 3)]
+    + [(n, F8) for n in ("d_t1", "d_t2", "d_t3", "d_s1", "d_s2", "d_s3", "dship_omega")]
+    + [(f"dship_phase_{i}", F8) for i in range(1, 7)]
+    + [(n, F8) for n in ("wind_base", "wind_c1", "wind_c2", "wind_c3", "wind_omega",
+                         "wind_force_scale", "wind_torque_scale", "gust_amplitude",
+                         "gust_duration", "gust_start")]
+    + [(f"gust_dir_{i}", F8) for i in range(6)]
+    + [("turb_every", I8)]                     # integration steps per turbulence sample
+    + [(n, F8) for n in ("fault_t0", "fault_thrust_mult", "fault_thrust_add",
+                         "fault_torque_mult", "fault_torque_add_1", "fault_torque_add_2",
+                         "fault_torque_add_3", "fault_omega")]
+    + [("delay_steps", I8), ("mission", I8), ("ideal_outer_loop", B1)]
+    + [(n, F8) for n in ("z_td", "max_tilt", "max_distance")]
+)
+_NOMINAL = (
+    [(n, F8) for n in HELI_FIELDS]
+    + [("T_s", F8), ("law", I8), ("ideal_outer_loop", B1), ("guard", B1), ("limits", B1),
+       ("filter_literal", B1), ("asmc_use_d_hat", B1), ("mission", I8), ("switch_mode", I8)]
+    + [(n, F8) for n in ("guard_Pi13_min", "guard_tilt_max", "tan_guard_tilt",
+                         "T_m_min", "T_m_max", "T_t_min", "T_t_max", "flap_max",
+                         "x_d", "y_d", "z_d", "psi_1d", "sin_psi_1d", "cos_psi_1d",
+                         "omega_n", "Lambda_f", "p_d")]
+    + [(f"{g}_{i}", F8) for g in ("alpha", "beta", "ea", "eb") for i in range(1, 9)]
+    + [(f"ec_{i}", F8) for i in (1, 3, 5, 7)]
+    + [(f"varpi_{i}", F8) for i in range(1, 5)]
+    + [(f"lambda_{i}", F8) for i in range(1, 13)]
+    + [(f"{g}_{i}", F8) for g in ("k_alpha", "k_beta", "asmc_c") for i in range(1, 5)]
+    + [(n, F8) for n in ("ft_gamma", "ft_rho", "asmc_phi", "asmc_gamma_k", "asmc_k0",
+                         "t_switch", "hover_pos_tol", "hover_vel_tol", "hover_att_tol")]
+    + [(f"u_open_{i}", F8) for i in range(4)]
+)
+TRUTH_DTYPE = np.dtype(_TRUTH)
+NOMINAL_DTYPE = np.dtype(_NOMINAL)
+
+
+def new_record(dtype, n=None):
+    """A zeroed record (n=None) or record array of ``dtype``, readable as ``p.m`` in Python."""
+    a = np.zeros(1 if n is None else n, dtype=dtype).view(np.recarray)
+    return a[0] if n is None else a
+
+
+def set_phases(r, varrho, ship_phases):
+    """The per-run phases of a truth record: waves varrho_1..3 and ship disturbances."""
+    for i, ph in enumerate(varrho, start=1):
+        r[f"varrho_{i}"] = ph
+    for i, ph in enumerate(ship_phases, start=1):
+        r[f"dship_phase_{i}"] = ph
+
+
+def pack_truth(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
+    """The truth record of a scenario with no uncertainty drawn, for given wave phases."""
+    r = new_record(TRUTH_DTYPE)
+    h, s, w = sc.helicopter, sc.ship, sc.wind
+    for name in HELI_FIELDS:
+        r[name] = getattr(h, name)
+    for name in SHIP_FIELDS:
+        r[name] = getattr(s, name)
+    sea = sc.sea_state()
+    for i, (z, th) in enumerate(zip(sea.zeta(), sea.vartheta()), start=1):
+        r[f"zeta_{i}"], r[f"vartheta_{i}"] = z, th
+    for name, v in zip(("d_t1", "d_t2", "d_t3", "d_s1", "d_s2", "d_s3"), s.disturbance_amplitude):
+        r[name] = v
+    r["dship_omega"] = s.disturbance_omega
+    set_phases(r, varrho, ship_phases)
+    r["wind_base"] = w.steady
+    r["wind_c1"], r["wind_c2"], r["wind_c3"] = w.cosine
+    r["wind_omega"] = w.omega
+    r["wind_force_scale"], r["wind_torque_scale"] = w.force_scale, w.torque_scale
+    r["gust_amplitude"], r["gust_duration"], r["gust_start"] = w.gust_amplitude, w.gust_duration, w.gust_start
+    for i, v in enumerate(w.gust_direction):
+        r[f"gust_dir_{i}"] = v
+    r["turb_every"] = sc.turb_every
+    f = sc.faults
+    r["fault_t0"], r["fault_thrust_mult"], r["fault_thrust_add"] = f.start, f.thrust_mult, f.thrust_add
+    r["fault_torque_mult"] = f.torque_mult
+    r["fault_torque_add_1"], r["fault_torque_add_2"], r["fault_torque_add_3"] = f.torque_add
+    r["fault_omega"] = f.omega
+    r["delay_steps"] = int(round(sc.noise.delay * sc.sim.control_rate_hz))
+    r["mission"] = L.MISSIONS[sc.mission.mode]
+    r["ideal_outer_loop"] = sc.control.fidelity == "ideal-outer-loop"
+    r["z_td"] = sc.mission.z_touchdown
+    r["max_tilt"] = math.radians(sc.envelope.max_tilt_deg)
+    r["max_distance"] = sc.envelope.max_distance
+    return r
+
+
+def pack_nominal(sc):
+    """The nominal record of a scenario: what its controller is designed with."""
+    from shipland.models.helicopter import hover_trim
+
+    r = new_record(NOMINAL_DTYPE)
+    h, c, mi = sc.helicopter, sc.control, sc.mission
+    for name in HELI_FIELDS:
+        r[name] = getattr(h, name)
+    r["T_s"] = sc.sim.dt * sc.ctrl_every
+    r["law"] = L.LAWS[c.law]
+    r["ideal_outer_loop"] = c.fidelity == "ideal-outer-loop"
+    robust = c.fidelity == "robust"
+    r["guard"] = robust
+    r["guard_Pi13_min"] = c.guard.Pi13_min_g * h.g
+    r["guard_tilt_max"] = math.radians(c.guard.tilt_max_deg)
+    r["limits"] = robust
+    r["T_m_min"], r["T_m_max"] = c.limits.T_m_min, c.limits.T_m_max
+    r["T_t_min"], r["T_t_max"] = -c.limits.T_t_max, c.limits.T_t_max
+    r["flap_max"] = math.radians(c.limits.flap_max_deg)
+    r["x_d"], r["y_d"], r["z_d"] = c.xi_d
+    r["psi_1d"] = c.psi_1d
+    # constants of every control step, evaluated once (three C-library calls per step fewer)
+    r["tan_guard_tilt"] = math.tan(r["guard_tilt_max"])
+    r["sin_psi_1d"], r["cos_psi_1d"] = math.sin(c.psi_1d), math.cos(c.psi_1d)
+    r["filter_literal"] = c.filter_reference == "literal"
+    r["omega_n"], r["Lambda_f"], r["p_d"] = c.omega_n, c.Lambda, c.observer.p_d
+    for i in range(8):
+        j = i + 1
+        r[f"alpha_{j}"], r[f"beta_{j}"] = c.alpha[i], c.beta[i]
+        r[f"ea_{j}"] = c.m[i] / c.n[i]
+        r[f"eb_{j}"] = c.p[i] / c.q[i]
+        if j % 2 == 1:
+            r[f"ec_{j}"] = c.q[i] / c.p[i]
+    for i in range(4):
+        r[f"varpi_{i + 1}"] = c.varpi[i]
+        r[f"k_alpha_{i + 1}"] = c.finite_time.k_alpha[i]
+        r[f"k_beta_{i + 1}"] = c.finite_time.k_beta[i]
+        r[f"asmc_c_{i + 1}"] = c.adaptive_smc.c[i]
+    for j in range(1, 13):
+        r[f"lambda_{j}"] = getattr(c.observer, f"lambda_{j}")
+    r["ft_gamma"], r["ft_rho"] = c.finite_time.gamma, c.finite_time.rho
+    a = c.adaptive_smc
+    r["asmc_phi"], r["asmc_gamma_k"], r["asmc_k0"], r["asmc_use_d_hat"] = a.phi, a.gamma_k, a.k0, a.use_d_hat
+    r["mission"] = L.MISSIONS[mi.mode]
+    r["switch_mode"] = L.SWITCH_HOVER if mi.switch == "hover" else L.SWITCH_TIME
+    r["t_switch"] = mi.t_switch
+    r["hover_pos_tol"], r["hover_vel_tol"] = mi.hover_position_tol, mi.hover_velocity_tol
+    r["hover_att_tol"] = mi.hover_attitude_tol
+    u_open = np.array(c.open_loop_u, dtype=float)
+    if c.law == "open-loop" and not np.any(u_open):
+        u_open = hover_trim(r)[0]  # the trim of the nominal model: what the controller knows
+    for i in range(4):
+        r[f"u_open_{i}"] = u_open[i]
+    return r
+
+
+def user_dtype(table):
+    """The record dtype of a ``[control.user]`` table (``USER_NONE_DTYPE`` when empty):
+    one float64 field per number, an (n,) float64 field per list of numbers."""
+    if not table:
+        return L.USER_NONE_DTYPE
+    return np.dtype([(k, F8, (len(v),)) if isinstance(v, (list, tuple)) else (k, F8)
+                     for k, v in table.items()])
+
+
+def pack_user(table):
+    """The user-gains record of a ``[control.user]`` table (a dict of numbers / lists)."""
+    r = new_record(user_dtype(table))
+    for k, v in (table or {}).items():
+        r[k] = v
+    return r
