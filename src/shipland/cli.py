@@ -267,13 +267,12 @@ def montecarlo(
     out_dir = out if out is not None else Path("runs") / f"{sc.name}-mc-seed{root_seed}-n{runs}"
     check_out_dir(out_dir)
 
-    from shipland.experiments.montecarlo import read_landings, run_montecarlo
-    from shipland.plotting.montecarlo import plot_landing_points
+    from shipland.experiments.montecarlo import run_montecarlo
+    from shipland.plotting.montecarlo import plot_study
 
     s = run_montecarlo(sc, runs, root_seed, out_dir, chunk=chunk, scheduler=scheduler,
                        progress=not quiet)
-    plot_landing_points({sc.name: read_landings(out_dir)}, out_dir / "landing_points.png",
-                        title=f"{sc.name}: {runs} runs, seed {root_seed}")
+    plot_study(out_dir)
     lo, hi = s["success_ci95"]
     rows = [("scenario", f"{s['scenario']}  (root seed {s['seed']}, {s['n_runs']} runs)"),
             ("success", f"{s['successes']}/{s['n_runs']} = {s['success_rate']:.4g} "

@@ -28,6 +28,7 @@ from shipland.experiments.montecarlo import (
     run_montecarlo, wilson_interval,
 )
 from shipland.config.scenario import load_scenario
+from shipland.plotting.montecarlo import plot_study
 
 # Short Fig. 14 D1 descent (touchdown at about 1 s). Under the literal turbulence units
 # (rotational_scale 1) it mixes touchdowns and left_envelope runs, which makes the
@@ -41,6 +42,7 @@ PAPER_LAW = list(PAPER_RAC_LAW)
 def final_files(d):
     """The reproducible content of a study directory."""
     d = Path(d)
+    plot_study(d)  # the figure the CLI draws after a study
     summary = json.loads((d / "summary.json").read_text())
     for k in TIMING_KEYS:
         summary.pop(k)
@@ -100,7 +102,8 @@ def test_study_files_and_summary(sc, reference):
     radii = [r["radius"] for r in rows if r["status"] == "touchdown"]
     assert s["radius_max"] == max(radii) and s["radius_mean"] == pytest.approx(sum(radii) / len(radii))
     assert s["runs_per_s"] > 0
-    assert (reference / "landing_points.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert plot_study(reference).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert {"mass_factor", "I_x_factor", "L_b_factor"} <= set(rows[0])  # the truth draws
     manifest = json.loads((reference / "manifest.json").read_text())
     assert manifest["n_runs"] == 12 and manifest["seed"] == 3
     assert sorted(p.name for p in (reference / "chunks").iterdir()) == ["chunk-0-7.csv", "chunk-7-12.csv"]

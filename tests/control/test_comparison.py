@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from shipland.cli import main
+from shipland.plotting.compare import plot_comparison
 from shipland.control.cascade import C_KHAT
 from shipland.experiments import compare as cmp
 from shipland.experiments.metrics import errors
@@ -93,6 +94,8 @@ def test_compare_is_deterministic_and_writes_the_study(tmp_path):
     dists = [5.0, 10.0, 20.0, 50.0]
     a = cmp.compare_study(sc, out_dir=tmp_path / "a", initial_distances=dists, ic_duration=4.0)
     b = cmp.compare_study(sc, out_dir=tmp_path / "b", initial_distances=dists, ic_duration=4.0)
+    assert {p.name for p in (tmp_path / "a").iterdir()} == {"table3.csv", "initial_conditions.csv"}
+    plot_comparison(a, tmp_path / "a")  # the figures (the CLI draws them)
     for name in ("table3.csv", "initial_conditions.csv"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
     for name in ("fig5_fixed_time.png", "fig8_finite_time.png", "fig9_adaptive_smc.png",

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from shipland.experiments.reproduce import figure_paths, reproduce
+from shipland.plotting.paper import paper_figures
 from shipland.plotting.figures import nonblank
 
 pytestmark = pytest.mark.slow
@@ -16,7 +17,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def out(tmp_path_factory):
     d = tmp_path_factory.mktemp("reproduce")
-    reproduce(d, quick=True, progress=False)
+    paper_figures(reproduce(d, quick=True, progress=False))
     return d
 
 

@@ -298,7 +298,7 @@ class Scenario:
     @property
     def turb_every(self):
         """Integration steps per turbulence sample (1/dt is a whole multiple of its rate)."""
-        return max(1, int(round(1.0 / (self.sim.dt * self.turbulence.rate_hz))))
+        return max(1, int(round(1.0 / (self.sim.dt * self.turbulence.rate_hz))))  # validated finite
 
     def sea_state(self):
         s = self.ship.sea_state
@@ -396,7 +396,7 @@ def _disturbance_errors(sc):
     if sc.turbulence.enabled and sc.turbulence.rate_hz > rate * (1 + 1e-9):
         errors.append(f"turbulence.rate_hz: {sc.turbulence.rate_hz:g} Hz exceeds the integration rate "
                       f"1/sim.dt = {rate:g} Hz")
-    elif sc.turbulence.enabled and not abs(ratio - round(ratio)) <= 1e-9 * ratio:
+    elif sc.turbulence.enabled and not (math.isfinite(ratio) and abs(ratio - round(ratio)) <= 1e-9 * ratio):
         errors.append(f"turbulence.rate_hz: {sc.turbulence.rate_hz:g} Hz must be the integration rate "
                       f"1/sim.dt = {rate:g} Hz divided by a whole number (got {ratio:.6g})")
     if w.gust_amplitude > 0 and not w.gust_start < s.duration:

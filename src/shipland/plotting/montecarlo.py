@@ -62,3 +62,17 @@ def plot_landing_points(conditions, path, title=None, circles=CIRCLES, formats=(
     if title:
         ax.set_title(title, fontsize=10)
     return save(fig, path, formats=formats, dpi=110)[0]
+
+
+def plot_study(out_dir):
+    """``landing_points.png`` of a finished Monte-Carlo study directory (from its
+    landings.csv and summary.json); returns its path."""
+    import json
+    from pathlib import Path
+
+    from shipland.experiments.montecarlo import read_landings
+
+    d = Path(out_dir)
+    s = json.loads((d / "summary.json").read_text())
+    return plot_landing_points({s["scenario"]: read_landings(d)}, d / "landing_points.png",
+                               title=f"{s['scenario']}: {s['n_runs']} runs, seed {s['seed']}")
