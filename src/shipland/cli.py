@@ -219,7 +219,7 @@ def bounds(
     scenario: ScenarioArg,
     form: Annotated[Form, typer.Option(
         "--form", case_sensitive=False,
-        help="Which bounds (all in seconds): 'corrected' (re-derived, REVIEW.md), 'printed' "
+        help="Which bounds (all in seconds): 'corrected' (re-derived, docs/corrections.md §9), 'printed' "
              "(the formulas as printed in the paper) or 'both'.")] = Form.corrected,
     sets: SetOpt = None,
 ):

@@ -85,7 +85,7 @@ RULES = {
     "step count bounded": (["sim.dt=0.001", "sim.duration=1e6"], "sim.duration"),
     "turbulence rate <= integration rate": (["sim.dt=0.001", "turbulence.enabled=true",
                                              "turbulence.rate_hz=5000"], "turbulence.rate_hz"),
-    # --- paper: exponents (REVIEW 2.10, 2.18) --------------------------------------------
+    # --- paper: exponents (docs/corrections.md §2.10, §2.18) --------------------------------------------
     "exponent odd": (_exp("n", [5, 3, 5, 3, 5, 3, 5, 4]), "control.n[7]"),
     "exponent positive": (_exp("p", [-7, 5, 7, 5, 7, 5, 7, 5]), "control.p[0]"),
     "exponent bounded": (_exp("q", [9, 9, 9, 9, 9, 9, 9, 100001]), "control.q[7]"),
@@ -96,7 +96,7 @@ RULES = {
     "alpha > 0": (["control.alpha=[0.0, 1.3, 0.5, 3.0, 2.5, 3.0, 2.5, 3.0]"], "control.alpha[0]"),
     "beta > 0": (["control.beta=[0.5, 1.3, 2.5, -3.0, 2.5, 3.0, 2.5, 3.0]"], "control.beta[3]"),
     "varpi > 0": (["control.varpi=[0.4, 0.0, 0.1, 0.1]"], "control.varpi[1]"),
-    # --- paper: observer gains, Theorems 1 and 3 (REVIEW 2.9, 2.17) ---------------------
+    # --- paper: observer gains, Theorems 1 and 3 (docs/corrections.md §2.9, §2.17) ---------------------
     "obs (11) lambda_1 > sqrt(2 lambda_3)": (_obs(lambda_1=2.0), "control.observer.lambda_1"),
     "obs (11) lambda_2 > 0": (_obs(lambda_2=0.0), "control.observer.lambda_2"),
     "obs (11) lambda_3 > 4 L_1": (_obs() + ["control.observer.L_1=1.5"], "control.observer.lambda_3"),

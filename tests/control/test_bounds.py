@@ -1,4 +1,4 @@
-"""Settling-time bounds (Lemma 1, Theorems 1-4) against REVIEW §9 and own derivations."""
+"""Settling-time bounds (Lemma 1, Theorems 1-4) against docs/corrections.md §9 and own derivations."""
 
 import json
 import math
@@ -14,7 +14,7 @@ from shipland.control.bounds import (lemma1_bound, observer_bound, observer_eps_
 
 def paper_gains():
     """Sec. 5 values; lambda_4 = lambda_10 = 3 and alpha_3, beta_3, alpha_4, beta_4 = RPC
-    position values, alpha_7..beta_8 = RAC altitude values (REVIEW §4 defaults)."""
+    position values, alpha_7..beta_8 = RAC altitude values (docs/corrections.md §4 defaults)."""
     g = {"p_d": 1.5}
     for i, lam in enumerate([3, 0.5, 4, 3, 0.2, 0.5, 3, 0.5, 4, 3, 0.2, 0.5], start=1):
         g[f"lambda_{i}"] = lam
@@ -53,7 +53,7 @@ def test_observer_T0_vs_L(L, expected):
 
 
 def test_observer_T0_printed():
-    """REVIEW §9 quotes T0 = -0.46 s: that is the printed factor at the *corrected* eps*.
+    """docs/corrections.md §9: T0 = -0.46 s is the printed factor at the *corrected* eps*.
 
     The fully printed (14) (printed factor and printed eps = 2.671) gives -0.483 s
     (own computation: 3.7432 * (1 - 1/0.8856) = -0.4834)."""
@@ -68,7 +68,7 @@ def test_observer_T0_printed():
         assert math.isclose(T, expected, abs_tol=0.005)
 
 
-# REVIEW §9 quotes 162.8 for lambda_4 = 1.1, L = 0.1; own: 9.2999 * (1 + 1.5/(1 - 1/1.1)) = 162.75
+# docs/corrections.md §9: 162.75 for lambda_4 = 1.1, L = 0.1; own: 9.2999 * (1 + 1.5/(1 - 1/1.1)) = 162.75
 @pytest.mark.parametrize("lam4,eps1,T_0,T_01", [(1.1, 4.63, 111.6, 162.75), (1.5, 6.31, 31.9, 43.8),
                                                 (2.0, 8.41, 20.7, 27.6), (3.0, 12.61, 14.1, 18.3),
                                                 (5.0, 21.02, 9.8, 12.5)])
@@ -91,7 +91,7 @@ def test_lemma1_bound_valid_and_loose():
     sup = settle(np.inf)
     assert math.isclose(sup, 19.6, abs_tol=0.05) and sup < T
     assert math.isclose(settle(5.0), 12.4, abs_tol=0.05)
-    # RAC surface (2.5, 2.5) from 0.5 m: own quadrature gives 1.43 s (REVIEW says "about 1.3")
+    # RAC surface (2.5, 2.5) from 0.5 m: own quadrature gives 1.43 s (docs/corrections.md §9)
     assert math.isclose(settle(0.5, 2.5, 2.5), 1.435, abs_tol=0.005)
     assert settle(np.inf, 2.5, 2.5) < lemma1_bound(2.5, 2.5, 9 / 5, 7 / 9) == pytest.approx(2.3)
 

@@ -14,7 +14,7 @@ def test_step_response_matches_analytic():
     eta_d = np.array([1.0, -0.5, 0.2])
     X1, X2 = np.zeros(3), np.zeros(3)
     r = math.sqrt(LAMBDA ** 2 - 1.0)
-    p1, p2 = -OMEGA_N * (LAMBDA - r), -OMEGA_N * (LAMBDA + r)  # -9.55, -65.45 (REVIEW §2.8)
+    p1, p2 = -OMEGA_N * (LAMBDA - r), -OMEGA_N * (LAMBDA + r)  # -9.55, -65.45 (docs/corrections.md §2.8)
     assert math.isclose(p1, -9.549, abs_tol=1e-3) and math.isclose(p2, -65.451, abs_tol=1e-3)
     worst = 0.0
     for k in range(int(T / h)):

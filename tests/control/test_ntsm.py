@@ -1,4 +1,4 @@
-"""NTSM surface and laws: closed-loop identities by finite differences (REVIEW §2.10, §2.15)."""
+"""NTSM surface and laws: closed-loop identities by finite differences (docs/corrections.md §2.10, §2.15)."""
 
 import itertools
 import math
@@ -92,7 +92,7 @@ def test_law_finite_at_singular_points():
     for e, v in [(0.0, 0.3), (2.0, 0.0), (-2.0, 0.0), (1e-12, -1e-12), (0.0, -1e-300)]:
         Pi, s = ntsm_fixed_time(e, v, 0.0, 0.0, al, be, ar, br, a, b, c, r1, r2, vp)
         assert math.isfinite(Pi) and math.isfinite(s)
-    # v = 0, e != 0: -(1/c) k^-c nu(0) G(e) with nu(0) = pi/(2 varpi) (REVIEW §2.10)
+    # v = 0, e != 0: -(1/c) k^-c nu(0) G(e) with nu(0) = pi/(2 varpi) (docs/corrections.md §2.10)
     e = 2.0
     k = 1.0 / (al * e ** (a - b) + be)
     Pi, _ = ntsm_fixed_time(e, 0.0, 0.0, 0.0, al, be, ar, br, a, b, c, r1, r2, vp)
@@ -175,7 +175,7 @@ def test_three_channel_law_equals_three_one_channel_laws():
 
 
 def _scalar_law_reference(e, v, F, d_hat, al, be, ar, br, a, b, c, r1, r2, vp):
-    """An independent plain-Python transcription of Eqs. (16)-(19) (corrected, REVIEW
+    """An independent plain-Python transcription of Eqs. (16)-(19) (corrected, docs/corrections.md
     §2.10), one channel at a time with math.pow: the compiled three-channel law must agree."""
     e_ab = abs(e) ** (a - b)
     k = 1.0 / (al * e_ab + be)

@@ -16,7 +16,7 @@ A, W = 0.5, 0.5  # d = d0 + A sin(W t) u: |d_dot| <= A W = L
 L = A * W
 D0 = np.array([1.0, -0.5, 2.0])
 U_DIR = np.array([1.0, 2.0, -2.0]) / 3.0
-TOL = 0.02  # chattering of z2 is about lambda_3 h = 4e-3 (REVIEW §2.9)
+TOL = 0.02  # chattering of z2 is about lambda_3 h = 4e-3 (docs/corrections.md §2.9)
 
 
 @numba.njit
@@ -59,7 +59,7 @@ def _run_scalar(off, T, la, lb, lc, pd, h):
 
 def _check_within_bound(err):
     T0 = observer_bound(*GAINS[:3], L, GAINS[3])["T"]
-    assert 60.0 < T0 < 80.0  # corrected (14), REVIEW §9: 74.1 s at L = 0.25
+    assert 60.0 < T0 < 80.0  # corrected (14), docs/corrections.md §9: 74.1 s at L = 0.25
     assert err[0] > 10 * TOL  # the test starts far from the disturbance
     late = np.nonzero(err > TOL)[0]
     t_settle = (late[-1] + 1) * H
@@ -102,7 +102,7 @@ def test_scalar_observer_equals_vector_observer_in_one_dimension():
 
 
 def test_printed_bound_is_negative_with_paper_gains():
-    """(14) as printed: 1 - sqrt(2) lambda_3/lambda_1 = -0.886 < 0, T0 < 0 (REVIEW §2.9)."""
+    """(14) as printed: 1 - sqrt(2) lambda_3/lambda_1 = -0.886 < 0, T0 < 0 (docs/corrections.md §2.9)."""
     printed = observer_bound(*GAINS[:3], 0.0, GAINS[3], form="printed")
     assert printed["T"] < 0.0
     assert any("meaningless" in n for n in printed["notes"])

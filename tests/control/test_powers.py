@@ -1,4 +1,4 @@
-"""sig, mu and nu (Eq. 19/24/37/38, REVIEW §1, §2.10)."""
+"""sig, mu and nu (Eq. 19/24/37/38, docs/corrections.md §1, §2.10)."""
 
 import math
 
@@ -64,6 +64,6 @@ def test_mu_range_nu_bound_and_product(v, varpi, c):
 
 
 def test_mu_even_in_v():
-    """The mu argument |v|^(2/7) has an even numerator: mu(v) = mu(-v) (REVIEW §0.2)."""
+    """The mu argument |v|^(2/7) has an even numerator: mu(v) = mu(-v) (docs/corrections.md §0.2)."""
     for v in np.linspace(-0.1, 0.1, 41):
         assert mu_nu(v, C, VARPI) == mu_nu(-v, C, VARPI)

@@ -1,7 +1,7 @@
 """Quantitative claims of Section 5 (RPC Sec. 5.1, RAC Sec. 5.2, the dual-phase mission).
 
 One test per claim; each docstring quotes the claim and where it is in the paper
-(/work/shared/paper/000_a94649d7c5f295b2.txt; REVIEW.md §8 numbers the claims). The
+("Fixed-time Autonomous Shipboard Landing Control of a Helicopter with External Disturbances"; docs/corrections.md §8 numbers the claims). The
 numbers measured by these runs, and the claims that do not hold, are in docs/claims.md.
 Scenarios: src/shipland/config/scenarios/{paper-rpc,paper-rpc-ideal,rpc,rac,landing}.toml
 (every setting that is not the paper's is explained in the TOML comments).
@@ -24,7 +24,7 @@ AXES = ("x", "y", "z")
 ANGLES = ("phi", "theta", "psi")
 TABLE3_IAE = {"x": 1172.1, "y": 1216.8, "z": 1071.9}  # Table 3, fixed-time row
 TABLE3_ITAE = {"x": 2.238e5, "y": 2.359e5, "z": 2.025e5}
-ATT_TOL = 0.01  # rad: "attitude error -> 0" read as |error| <= 0.01 rad (REVIEW 8 claims 3, 11)
+ATT_TOL = 0.01  # rad: "attitude error -> 0" read as |error| <= 0.01 rad (docs/corrections.md §8 claims 3, 11)
 # Observer-error tolerances: d_hat is compared with the true lumped disturbance averaged
 # over 20 ms, because the true d_1, d_2 chatter at the 1 kHz control rate (flapping and
 # tail-rotor forces follow the switching part of the sliding law, +-0.03 m/s^2, +-0.06
@@ -113,10 +113,10 @@ def rac_runs():
 def test_table3_fixed_time_ideal_outer_loop():
     """Table 3 (Sec. 5.1), fixed-time method: "IAE 1172.1 / 1216.8 / 1071.9, ITAE 2.238e5 /
     2.359e5 / 2.025e5" for Delta x, Delta y, Delta z, and Fig. 5: "the relative position ...
-    converge[s] ... within 8 s" (REVIEW 8 claims 1, 5, 6, 9).
+    converge[s] ... within 8 s" (docs/corrections.md §8 claims 1, 5, 6, 9).
 
     Scenario paper-rpc-ideal: the designed Pi_1 drives the translational dynamics (the
-    mode the table reflects, REVIEW 10 a), 30 s, the paper's wind with sigma = 2 and the
+    mode the table reflects, docs/corrections.md §10 (a)), 30 s, the paper's wind with sigma = 2 and the
     torque turbulence x 0.1. The paper's "IAE" is sum_k |e_k| and its "ITAE" sum_k k |e_k|
     at 0.01 s (neither is an integral): within 5 % of every entry. The proper integrals are
     the sums times h and h^2.
@@ -136,7 +136,7 @@ def test_table3_fixed_time_ideal_outer_loop():
 
 def test_rpc_robust_claims(rpc_runs):
     """Sec. 5.1, Fig. 5-7: "the relative position ... converge[s] ... within 8 s" and "the
-    attitude tracking errors ... converge to zero within 5 s" (REVIEW 8 claims 1, 3), in
+    attitude tracking errors ... converge to zero within 5 s" (docs/corrections.md §8 claims 1, 3), in
     the truth cascade of scenario rpc (robust mode, sea state 2, the paper's wind, sigma = 2
     turbulence with torques x 0.1), for 4 seeds. Targets: position 2 % settling <= 8.5 s,
     attitude within 5 s (2 % of its peak and |error| <= 0.01 rad, against the reference the
@@ -163,7 +163,7 @@ def test_rpc_robust_claims(rpc_runs):
 def test_rac_robust_claims(rac_runs):
     """Sec. 5.2, Fig. 12-13: "the relative altitude and attitude ... converge to zero within
     1 s" and the touchdown error "x = -0.21 m, y = -0.16 m" inside the "landing requirement
-    R = 0.45 m" (REVIEW 8 claims 11-13). Scenario rac: printed Sec. 5.2 state, robust mode,
+    R = 0.45 m" (docs/corrections.md §8 claims 11-13). Scenario rac: printed Sec. 5.2 state, robust mode,
     wind condition 1 (steady 0.5; sigma = 8 on z, 0.8 N m on the torques, none on the
     uncontrolled x/y, see rac.toml). Targets: touchdown (relative height <= 1 cm = 2 % of
     0.5 m) and relative attitude |eta_1 - eta_2| <= 0.01 rad within 1 s, touchdown radius
@@ -193,7 +193,7 @@ def test_rac_robust_claims(rac_runs):
 def test_landing_mission_succeeds():
     """Sec. 4 / Sec. 5: the "dual-phase" landing, "the RPC ... drives the helicopter to hover
     above the deck, then the RAC ... lands" (approach -> hover switch -> descent ->
-    touchdown; REVIEW 7). Scenario landing: robust mode, sea state 2, wind condition 1.
+    touchdown; docs/corrections.md §7). Scenario landing: robust mode, sea state 2, wind condition 1.
     The run must touch down successfully (radius <= 0.45 m, sink rate and relative
     attitude within the mission limits) and the logged phase channel must show the
     approach (0) followed by the descent (1), switching once at the hover criterion.
@@ -222,8 +222,8 @@ def test_landing_mission_succeeds():
 
 def test_settling_times_below_corrected_bounds(rpc_runs, rac_runs):
     """Sec. 5.1: the 8 s result "verifies that the estimated bound in Theorem 2 is
-    reasonable" (REVIEW 8 claim 2; Theorems 2 and 4 with the corrections of REVIEW 2.9,
-    2.14, 2.19 in shipland.control.bounds). The simulated settling times are below the
+    reasonable" (docs/corrections.md §8 claim 2; Theorems 2 and 4 with the corrections of docs/corrections.md §2.9,
+    §2.14, §2.19 in shipland.control.bounds). The simulated settling times are below the
     corrected bounds computed with the scenario's own gains (L_i = 0, the best case):
     T_max = 141.2 s (RPC), T*_max = 69.7 s (RAC), and the RAC touchdown is within the
     sliding-mode part T*_t = 3.8 s. The bounds hold, but they are more than 10x loose, so
@@ -285,7 +285,7 @@ def test_lyapunov_Vm_non_increasing_after_observer_convergence(rpc_quiet):
     * truth cascade (rpc): the z and attitude part (s_2..s_5) is non-increasing above
       1e-7 and V_m falls by > 1e4, but s_0, s_1 (x, y) do rise at times: x/y acceleration
       comes from tilting, and the realised (T_m/m) R_t1(eta_1) e3 lags the designed Pi_1
-      (command filter + attitude loop). The proof ignores this cascade term (REVIEW 2.14).
+      (command filter + attitude loop). The proof ignores this cascade term (docs/corrections.md §2.14).
     """
     ideal = _sim("rpc", ["turbulence.enabled=false", "sim.log_rate_hz=1000", "sim.duration=12",
                          "control.fidelity='ideal-outer-loop'"])
@@ -312,7 +312,7 @@ def test_lyapunov_Vm_non_increasing_after_observer_convergence(rpc_quiet):
 
 def test_paper_rpc_fails_cleanly():
     """Sec. 5.1 with the printed law (typos corrected only) in the truth plant (scenario
-    paper-rpc): REVIEW 10 predicts divergence within 0.5-0.7 s (Pi_13 < 0 at the start,
+    paper-rpc): docs/corrections.md §10 records leaving the envelope within 0.5 s (Pi_13 < 0 at the start,
     Eq. (20) unguarded). The run must end with status diverged or left_envelope, at a
     reported time and with a reason, without raising, and the summary must still build.
     """

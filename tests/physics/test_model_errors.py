@@ -114,7 +114,7 @@ def test_allocation_round_trip(p):
 
 
 def test_allocation_hover_structure(p):
-    """REVIEW 6 explicit structure: row 3 gives T_t = -(tau_g3 - tau_m + T_m l_m b_s)/l_t."""
+    """docs/corrections.md §6 explicit structure: row 3 gives T_t = -(tau_g3 - tau_m + T_m l_m b_s)/l_t."""
     u = np.empty(4)
     T_m = 72.6
     tau_g = np.array([0.01, -0.02, 0.03])
@@ -126,7 +126,7 @@ def test_allocation_hover_structure(p):
 def test_lumped_disturbances_are_truth_minus_control_model(p):
     """d_1 = (R_t1 f_Delta + d_f)/m and d_2 = R_r1 I^-1 (tau_Delta + d_tau) (Eqs. 4, 8, 9)
     are exactly the truth-plant (Eq. 3) accelerations minus the control-model (Eq. 4) ones.
-    The printed Delta f = R_t1 f_Delta + d_f (no 1/m, REVIEW 2.3) is m times too large."""
+    The printed Delta f = R_t1 f_Delta + d_f (no 1/m, docs/corrections.md §2.3) is m times too large."""
     from shipland.models.helicopter import helicopter_rhs
     from shipland.models.rotations import R_r, R_t, as_array
     from shipland.sim.engine import true_lumped_disturbances

@@ -97,7 +97,7 @@ def test_R_r_matches_finite_difference(seed):
 
 
 def test_R_r_11_is_one():
-    """REVIEW 2.5: the printed R_r2 (1,1) entry c_phi2/c_theta2 is a typo for 1."""
+    """docs/corrections.md §2.5: the printed R_r2 (1,1) entry c_phi2/c_theta2 is a typo for 1."""
     rng = np.random.default_rng(13)
     for eta in random_etas(rng):
         assert R_r(eta)[0][0] == 1.0
@@ -135,7 +135,7 @@ def test_R_r_inv_is_inverse():
         W, Wi = as_array(R_r(eta)), as_array(R_r_inv(eta))
         np.testing.assert_allclose(W @ Wi, np.eye(3), atol=1e-12 / np.cos(eta[1]) ** 2)
         np.testing.assert_allclose(Wi @ W, np.eye(3), atol=1e-12 / np.cos(eta[1]) ** 2)
-        # REVIEW 1 closed form
+        # docs/corrections.md §1 closed form
         f, t = eta[0], eta[1]
         np.testing.assert_allclose(Wi, [[1, 0, -np.sin(t)], [0, np.cos(f), np.sin(f) * np.cos(t)],
                                         [0, -np.sin(f), np.cos(f) * np.cos(t)]], atol=1e-15)

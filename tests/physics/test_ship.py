@@ -5,7 +5,7 @@ here: surge/sway are first-order lags to T_x/d11 and T_y/d22 with time constant
 m11/d11 = m22/d22 = 1 s; heave, roll and pitch are acceleration-level sinusoids
 zeta sin(vartheta t + varrho) with zeta = A (2 pi f)^2, whose displacement has
 amplitude A and no secular drift only with the consistent initial rates
--(zeta/vartheta) cos(varrho) (REVIEW 2.6, 5).
+-(zeta/vartheta) cos(varrho) (docs/corrections.md §2.6, §5).
 """
 
 import numba
@@ -20,8 +20,8 @@ from shipland.sim.engine import make_rk4
 # Table 2 (displacement amplitudes: m, deg, deg; frequencies Hz) -- [heave, roll, pitch]
 TABLE_2 = {"2": ((0.137, 0.216, 0.399), (0.082, 0.114, 0.086)),
            "6": ((1.652, 2.59, 4.791), (0.082, 0.114, 0.086))}
-# REVIEW 5: zeta = A vartheta^2
-REVIEW_ZETA = {"2": (0.03637, 1.934e-3, 2.033e-3), "6": (0.4385, 2.319e-2, 2.442e-2)}
+# docs/corrections.md §5: zeta = A vartheta^2
+TABLE2_ZETA = {"2": (0.03637, 1.934e-3, 2.033e-3), "6": (0.4385, 2.319e-2, 2.442e-2)}
 PHASES = (0.3, 1.0, 2.0)   # heave, roll, pitch; cos = 0.955, 0.540, -0.416 (all drift)
 H = 0.01
 
@@ -92,7 +92,7 @@ def test_surge_sway_first_order_lag():
 
 
 def test_ship_reaches_rac_start_at_14_35_s():
-    """REVIEW 7: from (1, 1) the ship is at the RAC start (9.9, -3.45) after 14.35 s."""
+    """docs/corrections.md §7: from (1, 1) the ship is at the RAC start (9.9, -3.45) after 14.35 s."""
     p, x0 = ship_case("calm")
     tr = run(p, x0, 14.35)
     assert tr[-1, 1] == pytest.approx(9.9, abs=2e-3)
@@ -114,7 +114,7 @@ def test_zeta_from_table_2(sea):
     w = 2 * np.pi * np.array(f)
     np.testing.assert_allclose([p.vartheta_1, p.vartheta_2, p.vartheta_3], w, rtol=1e-14)
     np.testing.assert_allclose([p.zeta_1, p.zeta_2, p.zeta_3], A * w ** 2, rtol=1e-13)
-    np.testing.assert_allclose([p.zeta_1, p.zeta_2, p.zeta_3], REVIEW_ZETA[sea], rtol=2e-3)
+    np.testing.assert_allclose([p.zeta_1, p.zeta_2, p.zeta_3], TABLE2_ZETA[sea], rtol=2e-3)
     np.testing.assert_allclose([p.varrho_1, p.varrho_2, p.varrho_3], PHASES)
 
 
@@ -148,7 +148,7 @@ def test_consistent_rates_no_drift(sea):
 @pytest.mark.parametrize("sea", ["2", "6"])
 def test_paper_zero_rates_drift(sea):
     """The paper's zero initial rates: the mean rate is (zeta/vartheta) cos(varrho) != 0,
-    so the displacement drifts linearly (REVIEW 2.6)."""
+    so the displacement drifts linearly (docs/corrections.md §2.6)."""
     p, x0 = ship_case(sea, "zero", thrust=False)
     np.testing.assert_array_equal(x0[6:12], 0.0)
     A, f = TABLE_2[sea]

@@ -75,23 +75,23 @@ def test_trim_matches_independent_solution(trim):
 
 
 def test_trim_against_hand_values(trim):
-    """REVIEW 2.2 hand values, re-derived to first order in the flapping angles.
+    """The hand values of docs/corrections.md §2.2, re-derived to first order in the flapping angles.
 
     tau_z = 0: T_t = (tau_m - T_m l_m b_s)/l_t ~ tau_m / l_t
     tau_y = 0: a_s ~ -(T_m l_m + tau_t - tau_m b_s)/(T_m h_m + M_a)
     tau_x = 0: b_s ~ -(T_t h_t + tau_m a_s)/(T_m h_m + L_b)
 
-    REVIEW 2.2 prints a_s ~ -(T_m l_m + tau_t)/(T_m h_m + M_a) = -0.0216 and
+    The cruder estimate of docs/corrections.md §2.2 is a_s ~ -(T_m l_m + tau_t)/(T_m h_m + M_a) = -0.0216 and
     b_s ~ -(T_t h_t)/(T_m h_m + L_b) = -0.0046, dropping the tau_m sin(b_s) and
     tau_m sin(a_s) cross terms. The a_s value survives (-0.0218, 1 % off), but the
     dropped tau_m a_s = -0.068 N m is 40 % of T_t h_t, so the true trim is
-    b_s ~ -0.0027 (docs/deviations.md, "review values").
+    b_s ~ -0.0027 (docs/deviations.md, part 4).
     """
     u, eta = trim
     T_m, T_t, a_s, b_s = u
-    assert T_m == pytest.approx(72.6, rel=2e-3)      # REVIEW: 72.6 N (~ m g = 72.594)
-    assert T_t == pytest.approx(3.27, rel=5e-3)      # REVIEW: 3.27 N
-    assert a_s == pytest.approx(-0.0216, rel=2e-2)   # REVIEW: -0.0216 rad
+    assert T_m == pytest.approx(72.6, rel=2e-3)      # first estimate: 72.6 N (~ m g = 72.594)
+    assert T_t == pytest.approx(3.27, rel=5e-3)      # first estimate: 3.27 N
+    assert a_s == pytest.approx(-0.0216, rel=2e-2)   # first estimate: -0.0216 rad
     tau_m = C_M * T_m ** 1.5 + D_M
     tau_t = C_T * T_t ** 1.5 + D_T
     assert tau_m == pytest.approx(3.10, abs=0.01)
@@ -103,9 +103,9 @@ def test_trim_against_hand_values(trim):
     assert a_s == pytest.approx(a_first, rel=1e-3)
     assert b_s == pytest.approx(b_first, rel=1e-3)
     assert b_s == pytest.approx(-0.0027, abs=1e-4)
-    b_review = -(T_t * H_T) / (T_m * H_M + L_B)
-    assert b_review == pytest.approx(-0.0046, abs=1e-4)   # the review's formula ...
-    assert abs(b_s - b_review) > 1e-3                     # ... is not the trim
+    b_crude = -(T_t * H_T) / (T_m * H_M + L_B)
+    assert b_crude == pytest.approx(-0.0046, abs=1e-4)   # the cruder estimate of docs/corrections.md §2.2 ...
+    assert abs(b_s - b_crude) > 1e-3                     # ... is not the trim
     # |f| = m g; the main-rotor thrust is slightly below m g because the side force
     # T_t - T_m sin b_s (3.46 N) also carries weight once the body is tilted
     assert np.linalg.norm(wrench_eq3(*u)[0]) == pytest.approx(M * G, rel=1e-12)

@@ -129,7 +129,7 @@ def test_corrected_filters_are_stable(form, L):
 
 
 def test_corrected_pole_values():
-    # Hand-checkable values (REVIEW 2.20): (-4.84, -0.53, -0.21) and (-37.1, -4.05, -1.60)
+    # Hand-checkable values (docs/corrections.md §2.20): (-4.84, -0.53, -0.21) and (-37.1, -4.05, -1.60)
     np.testing.assert_allclose(
         np.sort(tb.filter_poles("j", 23.0, V_WIND).real), [-4.844, -0.528, -0.2088], rtol=2e-3
     )

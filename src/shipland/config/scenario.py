@@ -136,7 +136,7 @@ class ObserverSpec:
     lambda_1: float = spec(3.0, "", "observer (11) gain", **POS)
     lambda_2: float = spec(0.5, "", "observer (11) gain", **POS)
     lambda_3: float = spec(4.0, "", "observer (11) gain", **POS)
-    lambda_4: float = spec(3.0, "", "observer (12) gain (missing in the paper; REVIEW 4)", **POS)
+    lambda_4: float = spec(3.0, "", "observer (12) gain (missing in the paper; docs/corrections.md §4)", **POS)
     lambda_5: float = spec(0.2, "", "observer (12) gain", **POS)
     lambda_6: float = spec(0.5, "", "observer (12) gain", **POS)
     lambda_7: float = spec(3.0, "", "observer (31) gain (= lambda_1)", **POS)
@@ -195,7 +195,7 @@ class ControlSpec:
     omega_n: float = spec(25.0, "rad/s", "command filter natural frequency (Eq. 10)", **POS)
     Lambda: float = spec(1.5, "", "command filter damping (Eq. 10)", **POS)
     alpha: tuple = spec([0.02, 1.3, 0.5, 3.0, 2.5, 3.0, 2.5, 3.0], "", "alpha_1..alpha_8 (Sec. 5; "
-                        "alpha_3, alpha_4, alpha_7, alpha_8 missing, REVIEW 4)", n=8, **POS)
+                        "alpha_3, alpha_4, alpha_7, alpha_8 missing, docs/corrections.md §4)", n=8, **POS)
     beta: tuple = spec([0.5, 1.3, 2.5, 3.0, 2.5, 3.0, 2.5, 3.0], "", "beta_1..beta_8", n=8, **POS)
     m: tuple = spec([9, 5, 9, 5, 9, 5, 9, 5], "", "exponents m_1..m_8 (odd)", n=8, lo=1, hi=999, integer=True)
     n: tuple = spec([5, 3, 5, 3, 5, 3, 5, 3], "", "exponents n_1..n_8 (odd)", n=8, lo=1, hi=999, integer=True)
@@ -218,7 +218,7 @@ class MissionSpec:
                      choices=tuple(L.MISSIONS))
     switch: str = spec("time", "", "RPC -> RAC switch on a fixed 'time' or on the 'hover' criterion",
                        choices=("time", "hover"))
-    t_switch: float = spec(14.35, "s", "switch time (REVIEW 7: the paper's RPC phase lasted 14.35 s)", **NONNEG)
+    t_switch: float = spec(14.35, "s", "switch time (docs/corrections.md §7: the paper's RPC phase lasted 14.35 s)", **NONNEG)
     hover_position_tol: float = spec(0.02, "m", "hover criterion: |dxi|", **POS)
     hover_velocity_tol: float = spec(0.02, "m/s", "hover criterion: |dxi_dot|", **POS)
     hover_attitude_tol: float = spec(0.02, "rad", "hover criterion: |deta_1|", **POS)
@@ -485,8 +485,8 @@ def structural_errors(sc):
     rule; all violations are returned at once.
     """
     c = sc.control
-    errors = _exponent_errors(c)          # REVIEW 2.10, 2.18
-    errors += _observer_errors(c.observer)  # Theorems 1 and 3 (REVIEW 2.9, 2.17)
+    errors = _exponent_errors(c)          # docs/corrections.md §2.10, §2.18
+    errors += _observer_errors(c.observer)  # Theorems 1 and 3 (docs/corrections.md §2.9, §2.17)
     errors += _timing_errors(sc.sim)
     errors += _disturbance_errors(sc)
     errors += _limit_errors(sc)

@@ -1,11 +1,11 @@
-"""Settling-time bounds of Lemma 1 and Theorems 1-4, printed and corrected (REVIEW §9).
+"""Settling-time bounds of Lemma 1 and Theorems 1-4, printed and corrected (docs/corrections.md §9).
 
 Plain Python (analysis only). Every function returns plain floats / JSON-serialisable
 dicts. Printed forms are evaluated as printed even where they are meaningless
 (negative times); operations that are undefined (division by zero, fractional power
 of a negative base) give ``nan`` and a line in ``notes`` instead of raising.
 
-Corrections (each re-derived here, agreeing with REVIEW §2.9, §2.14, §2.19):
+Corrections (each re-derived here, as in docs/corrections.md §2.9, §2.14, §2.19):
 
 * (14)/(15): ``1 - sqrt(2) lambda_3/lambda_1`` -> ``1 - sqrt(2 lambda_3)/lambda_1`` (the
   theorem's own gain condition; Theorem 3 prints this form; dimensionless).

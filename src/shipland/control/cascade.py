@@ -158,7 +158,7 @@ def clamp(x, lo, hi):
 
 @numba.njit(**INLINE)
 def thrust_guard(Pi, p):
-    """Thrust-vector guard of the robust mode: Pi_13 >= floor and tilt <= max (REVIEW 2.11).
+    """Thrust-vector guard of the robust mode: Pi_13 >= floor and tilt <= max (docs/corrections.md §2.11).
 
     DEVIATION: the paper applies Eq. (20) unguarded; with its gains the initial
     demand points the thrust downwards (Pi_13 < 0) and the truth cascade diverges.
@@ -360,7 +360,7 @@ def rac_step(t, c, y, p, out):
 
 @numba.njit(**FAST)
 def hover_reached(y, c, p):
-    """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (REVIEW 7), the
+    """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (docs/corrections.md §7), the
     attitude error against the reference of the last sample."""
     r = Y_REL
     e = np.sqrt((y[r] - p.x_d) ** 2 + (y[r + 1] - p.y_d) ** 2 + (y[r + 2] - p.z_d) ** 2)

@@ -1,4 +1,4 @@
-"""Second-order command filter (10) for the desired attitude (REVIEW §2.8).
+"""Second-order command filter (10) for the desired attitude (docs/corrections.md §2.8).
 
 X1_dot = X2,  X2_dot = -2 Lambda omega_n X2 - omega_n^2 (X1 - eta_d); outputs
 hat eta_dot_1d = X2 and hat eta_ddot_1d = X2_dot (used in F2). omega_n is the natural

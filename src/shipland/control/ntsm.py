@@ -7,12 +7,12 @@ vector laws. Exponents are passed as floats:
   ``1 < c < 2`` and ``a - b > 1`` (paper values 9/5, 7/9, 9/7, so ``a - b = 46/45``);
 * reaching law: ``r1 = m'/n' > 1``, ``r2 = p'/q' < 1`` (paper 5/3, 5/9).
 
-Power conventions (REVIEW §1): ``|e|^(a-b)`` (even numerator 46), ``sig(e, a-b-1)``
+Power conventions (docs/corrections.md §1): ``|e|^(a-b)`` (even numerator 46), ``sig(e, a-b-1)``
 (odd numerator 1), ``|v|^(c-1)`` (even numerator 2), ``sig(v, 2-c)``, ``sig(kv, c)``.
 Several powers of one base share one ``log|x|``, and the three channels of a loop share
 each SIMD call (``models.vmath``).
 
-Closed loop (own derivation, agrees with REVIEW §2.10). With ``e_dot = v`` and
+Closed loop (own derivation, as in docs/corrections.md §2.10). With ``e_dot = v`` and
 ``v_dot = F + Pi + d``, ``k_dot = -alpha_s (a-b) k^2 sig(e, a-b-1) v``, so
 
     s_dot = v + c |k v|^(c-1) (k v_dot - alpha_s (a-b) k^2 sig(e, a-b-1) v^2).
@@ -215,7 +215,7 @@ def _law_lane(v, F, d_hat, S, nu, G, g):
     # DEVIATION: (18) prints exponent (m1-p1)/n1 - p1/q1 - 1 (-1.378, singular at e = 0)
     # and (23) prints (m3-p3)/n3 - 1 and dot-eta^[(2-q3)/p3]; the derivation gives
     # a-b-1 (1/45) and 2-c (5/7), as (35)/(36) print. "-d_dot_1" in (18) is the
-    # estimate d_hat_1 = zeta_2. mu |v|^(1-c) is the single bounded nu (REVIEW §2.10).
+    # estimate d_hat_1 = zeta_2. mu |v|^(1-c) is the single bounded nu (docs/corrections.md §2.10).
     return (-F - d_hat + g.alpha_s * (g.a - g.b) * S.k * S.sig_e * v * v
             - S.k_mc / g.c * (sig_v + nu * G))  # Eq. (18)
 
@@ -232,7 +232,7 @@ def ntsm_input3(v, F, d_hat, terms, g):
 @numba.njit(**KERNEL)
 def ntsm_fixed_time3(e, v, F, d_hat, alpha_s, beta_s, alpha_r, beta_r, a, b, c, r1, r2, varpi):
     """Fixed-time NTSM law (18)/(23)/(35)/(36) on three channels with common gains, corrected
-    per REVIEW §2.10; e, v, F, d_hat are 3-tuples; returns (Pi, s), two 3-tuples.
+    per docs/corrections.md §2.10; e, v, F, d_hat are 3-tuples; returns (Pi, s), two 3-tuples.
 
     Pi = -F - d_hat + alpha_s (a-b) k sig(e, a-b-1) v^2
          - (1/c) k^(-c) sig(v, 2-c) - (1/c) k^(-c) nu(v) G(s).
@@ -257,12 +257,12 @@ def finite_time(e, v, F, d_hat, k_alpha, k_beta, gamma, rho):
     - k_alpha sig(s, rho), with 1 < gamma < 2 and 0 < rho < 1. Closed loop:
     s_dot = (gamma/k_beta) |v|^(gamma-1) (d - d_hat - k_alpha sig(s, rho)); on s = 0,
     e_dot = -k_beta^(1/gamma) sig(e, 1/gamma) (finite, not fixed, time).
-    (REVIEW §2.15 writes "+ d - d_hat" inside the bracket with an overall minus sign; the
-    derivation gives the opposite sign of the disturbance term. No effect when d = d_hat.)
+    (docs/corrections.md §2.15 derives this sign; a form with "+ d - d_hat" inside the bracket and an overall minus sign would be
+    wrong. No effect when d = d_hat.)
     """
     # DEVIATION: Remark 9 prints a linear surface s = e + v/k_alpha, a term
     # k_beta (p/q) e^[2-p/q] and s^[m/n]: that has no finite-time property. This is the
-    # Feng-Yu-Man NTSM reconstruction of REVIEW §2.15 (v in place of e, 2-q/p in place
+    # Feng-Yu-Man NTSM reconstruction of docs/corrections.md §2.15 (v in place of e, 2-q/p in place
     # of 2-p/q, nonlinear surface, reaching exponent rho < 1); vartheta_t = 1 (no faults).
     if v == 0.0:
         s = e
@@ -279,12 +279,12 @@ def adaptive_smc(e, v, F, d_hat, c_lin, k_hat, phi):
     """Adaptive sliding-mode comparator standing in for reference [50]; returns (Pi, s).
 
     NOT the paper's law: [50] ("traditional adaptive sliding mode") is not specified in
-    the paper, so this is the textbook reconstruction of REVIEW §2.15: s = v + c_lin e,
+    the paper, so this is the textbook reconstruction of docs/corrections.md §2.15: s = v + c_lin e,
     Pi = -F - d_hat - c_lin v - k_hat sat(s/phi) with boundary layer phi, adapted by
     :func:`adaptive_smc_k_dot`. Pass d_hat = 0 for the "traditional" method without
     the disturbance observer. Closed loop: s_dot = d - d_hat - k_hat sat(s/phi).
     """
-    # DEVIATION: reconstruction of the unspecified method [50] (REVIEW §2.15).
+    # DEVIATION: reconstruction of the unspecified method [50] (docs/corrections.md §2.15).
     s = v + c_lin * e
     y = s / phi
     sat = max(-1.0, min(1.0, y))

@@ -1,4 +1,4 @@
-"""Fixed-time disturbance observers (11), (12), (31), (32) (REVIEW §2.9, §2.17).
+"""Fixed-time disturbance observers (11), (12), (31), (32) (docs/corrections.md §2.9, §2.17).
 
 Unit-vector (norm-based) super-twisting observer with an extra high-power term
 ``kappa ||kappa||^(p_d-1)``, p_d > 1. For a channel ``v_dot = known + d`` (known =

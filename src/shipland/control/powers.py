@@ -1,4 +1,4 @@
-"""Signed fractional powers and the mu / nu switching functions (REVIEW §1, §2.10).
+"""Signed fractional powers and the mu / nu switching functions (docs/corrections.md §1, §2.10).
 
 Every exponent of the paper is a ratio P/Q with Q odd, meaning the real odd root:
 ``x^(P/Q) = sig(x, P/Q)`` when P is odd and ``|x|^(P/Q)`` when P is even. A library
@@ -21,7 +21,7 @@ from shipland.core.vmath import sin3
 
 @numba.njit(**INLINE)
 def sig(x, r):
-    """sig^r(x) = |x|^r sign(x), with sig(0) = 0 (REVIEW §1)."""
+    """sig^r(x) = |x|^r sign(x), with sig(0) = 0 (docs/corrections.md §1)."""
     if x == 0.0:
         return 0.0
     return math.copysign(abs(x) ** r, x)
@@ -32,7 +32,7 @@ def _mu_nu_lane(x, varpi, y, mu_sin):
     if x >= varpi:
         return 1.0, 1.0 / x  # Eq. (19)
     if x == 0.0:
-        return 0.0, y  # limit sin(y x)/x -> y  (REVIEW §2.10)
+        return 0.0, y  # limit sin(y x)/x -> y  (docs/corrections.md §2.10)
     return mu_sin, mu_sin / x  # Eq. (19)/(24)/(37)/(38): mu = sin(y x)
 
 
@@ -55,7 +55,7 @@ def mu_nu(v, c, varpi):
 
     The paper's argument ``v^(q/p - 1)`` has an even numerator (2/7 with the paper's
     values), so it is ``x = |v|^(c-1) >= 0``; a signed power here would flip the sign
-    of the reaching law for v < 0 (REVIEW §0.2).
+    of the reaching law for v < 0 (docs/corrections.md §0.2).
     """
     mu, nu = mu_nu3((abs(v) ** (c - 1.0), 0.0, 0.0), varpi)
     return mu[0], nu[0]

@@ -40,7 +40,7 @@ DEFAULT_DISTANCES = (5.0, 10.0, 20.0, 50.0)
 IC_BAND_ABS = 0.1  # m: absolute settling band of the initial-condition study (second column)
 IC_MIN_DURATION = 40.0  # s: default minimum duration of the initial-condition runs
 
-# Table 3 of the paper (sample-sum convention at 100 Hz, REVIEW §8 claims 5-8)
+# Table 3 of the paper (sample-sum convention at 100 Hz, docs/corrections.md §8 claims 5-8)
 PAPER_TABLE3 = {
     ("fixed-time", "IAE"): (1172.1, 1216.8, 1071.9),
     ("fixed-time", "ITAE"): (2.238e5, 2.359e5, 2.025e5),

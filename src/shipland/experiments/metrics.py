@@ -7,7 +7,7 @@ Error signals (docs/metrics.md):
 * 2 % settling time of a channel: the first time after which |e| stays within 2 % of
   its peak |e| over the run (``inf`` if it never settles; 0 if the error is always 0).
 * IAE = int |e| dt, ITAE = int t |e| dt (trapezoid on the log grid); the paper's
-  convention (REVIEW 8, Table 3): IAE_paper = sum_k |e_k|, ITAE_paper = sum_k k |e_k|
+  convention (docs/corrections.md §8, Table 3): IAE_paper = sum_k |e_k|, ITAE_paper = sum_k k |e_k|
   with samples every 0.01 s (the log is resampled onto that grid when needed).
 """
 

@@ -182,7 +182,7 @@ def collect_claims(out):
         "runs/paper-rpc-ideal, runs/rpc")
     add(2, "paper-rpc (printed law in the truth plant) is stable", "stable",
         f"{prpc['status']} at {prpc['t_end_s']:.2f} s", _status(prpc["status"] == "completed"),
-        "the initial demand Pi_13 < 0 tilts the thrust beyond 60 deg (REVIEW 2.11)", "runs/paper-rpc")
+        "the initial demand Pi_13 < 0 tilts the thrust beyond 60 deg (docs/corrections.md §2.11)", "runs/paper-rpc")
     tmax = _f(bounds["rpc"]["corrected"]["theorem2"]["T_max"])
     add(3, "8 s verifies that the bound of Theorem 2 is reasonable", "bound ~ 8 s",
         f"corrected T_max = {tmax:.1f} s", _status(False, pos(rpc) <= tmax),

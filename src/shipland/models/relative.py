@@ -17,7 +17,7 @@ from shipland.models.rotations import R_r, R_r_inv, R_t, cross, matTvec, matvec
 
 @numba.njit(**INLINE)
 def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0):
-    """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [REVIEW 2.5]; acc_body = [V_2_dot, Omega_2_dot].
+    """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [docs/corrections.md §2.5]; acc_body = [V_2_dot, Omega_2_dot].
 
     The ship state starts at index ``i0`` of ``x2`` and the accelerations at ``j0`` of
     ``acc_body`` (a controller passes its measurement twice: ``(y, y, 12, Y_ACC)``).

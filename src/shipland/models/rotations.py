@@ -56,7 +56,7 @@ def R_r_inv(eta):
 
 @numba.njit(**INLINE)
 def R_r_dot(eta, eta_dot):
-    """Time derivative of R_r along eta_dot: phi_dot dW/dphi + theta_dot dW/dtheta (REVIEW 2.8)."""
+    """Time derivative of R_r along eta_dot: phi_dot dW/dphi + theta_dot dW/dtheta (docs/corrections.md §2.8)."""
     sf, st, _ = sin3(eta[0], eta[1], eta[2])
     cf, ct, _ = cos3(eta[0], eta[1], eta[2])
     tt = st / ct

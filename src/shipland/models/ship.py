@@ -57,7 +57,7 @@ def consistent_rates(zeta, vartheta, varrho):
     """Initial heave/roll/pitch rates -(zeta/vartheta) cos(varrho) that remove the secular drift.
 
     DEVIATION: the paper starts the ship with zero rates, which with random phases
-    makes heave, roll and pitch drift linearly (REVIEW 2.6). This is the default;
+    makes heave, roll and pitch drift linearly (docs/corrections.md §2.6). This is the default;
     the paper's zero rates remain available (ship.initial_rates = "zero").
     Test: tests/physics/test_ship.py::test_consistent_rates_no_drift.
     """
