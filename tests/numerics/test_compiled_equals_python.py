@@ -103,5 +103,5 @@ def test_python_reference_follows_closures():
     core = step.__closure__[0].cell_contents
     assert not isinstance(core, CPUDispatcher)
     x, out = np.array([1.0]), np.zeros(1)
-    step(0.0, x, None, None, None, 0.1, out)
+    step(0.0, x, None, None, None, None, None, 0.1, out)
     assert out[0] == pytest.approx(np.exp(-0.1), abs=1e-6)  # RK4, one step of x' = -x

@@ -45,7 +45,7 @@ def global_error(stepper, h):
     x, xn = np.zeros(2), np.empty(2)
     u, w, p = np.array([A]), np.array([NU]), np.array([OMEGA, h])
     for k in range(n):
-        stepper(k * h, x, u, w, p, h, xn)
+        stepper(k * h, x, u, w, w, w, p, h, xn)
         x, xn = xn, x
     return np.max(np.abs(x - exact(n * h)))
 
@@ -76,7 +76,8 @@ def test_rk4_one_step_is_exact_for_quartic_in_time():
     s = make_rk4(cubic)
     out = np.empty(1)
     t0, h = 0.7, 0.3
-    s(t0, np.array([2.0]), np.zeros(1), np.zeros(1), np.zeros(1), h, out)
+    z = np.zeros(1)
+    s(t0, np.array([2.0]), z, z, z, z, z, h, out)
     assert out[0] == pytest.approx(2.0 + ((t0 + h) ** 4 - t0 ** 4) / 4, rel=1e-14)
 
 

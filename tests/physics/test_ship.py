@@ -45,7 +45,7 @@ def _integrate(x0, p, h, n):
     out[0, 0] = 0.0
     out[0, 1:] = x
     for k in range(n):
-        _rk4(k * h, x, u, w, p, h, xn)
+        _rk4(k * h, x, u, w, w, w, p, h, xn)
         x, xn = xn, x
         out[k + 1, 0] = (k + 1) * h
         out[k + 1, 1:] = x

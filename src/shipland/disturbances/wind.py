@@ -23,6 +23,7 @@ import math
 import numba
 
 from shipland.core.jit import INLINE
+from shipland.core.vmath import cos3
 
 __all__ = [
     "PAPER_WIND_BASE_CONDITION_1",
@@ -31,6 +32,7 @@ __all__ = [
     "PAPER_WIND_OMEGA",
     "one_minus_cosine_gust",
     "steady_wind",
+    "steady_wind3",
 ]
 
 PAPER_WIND_BASE_CONDITION_1 = 0.5
@@ -49,9 +51,21 @@ def steady_wind(t, base, c_1, c_2, c_3, omega):
     omega = 0.5 rad/s. Returns the tuple (W1, W2, W3), applied to both the forces [N] and
     the torques [N m].
     """
-    co = math.cos(omega * t)
+    return _profile(math.cos(omega * t), base, c_1, c_2, c_3)
+
+
+@numba.njit(**INLINE)
+def _profile(co, base, c_1, c_2, c_3):
     # Eq.: Sec. 5 wind profile (unnumbered wind equation of Section 5)
     return base - c_1 * co, base + c_2 * co, base - c_3 * co
+
+
+@numba.njit(**INLINE)
+def steady_wind3(t_a, t_b, t_c, base, c_1, c_2, c_3, omega):
+    """:func:`steady_wind` at three times (the RK4 stage times), one SIMD cosine call."""
+    co = cos3(omega * t_a, omega * t_b, omega * t_c)
+    return (_profile(co[0], base, c_1, c_2, c_3), _profile(co[1], base, c_1, c_2, c_3),
+            _profile(co[2], base, c_1, c_2, c_3))
 
 
 @numba.njit(**INLINE)

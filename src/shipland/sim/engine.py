@@ -14,7 +14,11 @@ Per step k (t = k h):
    envelope, or at the end of the duration.
 """
 
+import os
+import subprocess
+import sys
 import types
+from pathlib import Path
 
 import numba
 
@@ -23,7 +27,7 @@ import numpy as np
 from numba.core.registry import CPUDispatcher as Dispatcher
 
 from shipland.control.cascade import builtin_control
-from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind
+from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind3
 from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_state
 from shipland.models.rotations import R_r, R_t, matvec
@@ -100,67 +104,83 @@ def python_reference(func, memo=None):
     return new
 
 
-def _rk4_step(t, x, u, w, p, h, out, k1, k2, k3, k4, xs):
-    """Classical RK4 step of x_dot = f(t, x, u, w, p) with u and w held (ZOH).
+def _rk4_step(t, x, u, w0, wm, w1, p, h, out, k1, k2, k3, k4, xs):
+    """Classical RK4 step of x_dot = f(t, x, u, w, p) with u held (ZOH) and the exogenous
+    input w given at the stage times: w0 at t, wm at t + h/2, w1 at t + h.
 
     ``k1``..``k4`` and ``xs`` are scratch arrays of x's length (stage derivatives and the
     stage state); separate arrays, since a row view of one (5, n) array would cost
     atomic reference-count updates in every step.
     """
     n = x.shape[0]
-    f(t, x, u, w, p, k1)  # noqa: F821 (bound by specialise)
+    f(t, x, u, w0, p, k1)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + 0.5 * h * k1[i]
-    f(t + 0.5 * h, xs, u, w, p, k2)  # noqa: F821 (bound by specialise)
+    f(t + 0.5 * h, xs, u, wm, p, k2)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + 0.5 * h * k2[i]
-    f(t + 0.5 * h, xs, u, w, p, k3)  # noqa: F821 (bound by specialise)
+    f(t + 0.5 * h, xs, u, wm, p, k3)  # noqa: F821 (bound by specialise)
     for i in range(n):
         xs[i] = x[i] + h * k3[i]
-    f(t + h, xs, u, w, p, k4)  # noqa: F821 (bound by specialise)
+    f(t + h, xs, u, w1, p, k4)  # noqa: F821 (bound by specialise)
     for i in range(n):
         out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @numba.njit(**INLINE)
-def disturbance(t, k, pt, turb, out):
-    """External wind disturbance w = [d_f (N, inertial), d_tau (N m, body)] at step k (t = k h).
-
-    Sec. 5 steady-plus-cosine profile, optional 1-cosine gust, and the turbulence sample
-    k // turb_every, held over its interval [j/rate, (j+1)/rate) (the integer step count,
-    not t * rate, picks it: no sample is skipped by the rounding of t).
-    """
-    W1, W2, W3 = steady_wind(t, pt.wind_base, pt.wind_c1, pt.wind_c2, pt.wind_c3, pt.wind_omega)
-    gust = one_minus_cosine_gust(t, pt.gust_amplitude, pt.gust_duration, pt.gust_start)
-    out[0] = W1 * pt.wind_force_scale
-    out[1] = W2 * pt.wind_force_scale
-    out[2] = W3 * pt.wind_force_scale
-    out[3] = W1 * pt.wind_torque_scale
-    out[4] = W2 * pt.wind_torque_scale
-    out[5] = W3 * pt.wind_torque_scale
-    out[0] += gust * pt.gust_dir_0
-    out[1] += gust * pt.gust_dir_1
-    out[2] += gust * pt.gust_dir_2
-    out[3] += gust * pt.gust_dir_3
-    out[4] += gust * pt.gust_dir_4
-    out[5] += gust * pt.gust_dir_5
-    if turb.shape[0] > 0:
-        j = min(k // pt.turb_every, turb.shape[0] - 1)
-        for i in range(6):
-            out[i] += turb[j, i]
+def _wind(W, gust, tb, dtau, pt):
+    """w = [d_f (N, inertial), d_tau (N m, body)] from the steady profile W (3), the gust,
+    the held turbulence sample tb (6) and the held actuator-fault torque dtau (3)."""
+    return (W[0] * pt.wind_force_scale + gust * pt.gust_dir_0 + tb[0],
+            W[1] * pt.wind_force_scale + gust * pt.gust_dir_1 + tb[1],
+            W[2] * pt.wind_force_scale + gust * pt.gust_dir_2 + tb[2],
+            W[0] * pt.wind_torque_scale + gust * pt.gust_dir_3 + tb[3] + dtau[0],
+            W[1] * pt.wind_torque_scale + gust * pt.gust_dir_4 + tb[4] + dtau[1],
+            W[2] * pt.wind_torque_scale + gust * pt.gust_dir_5 + tb[5] + dtau[2])
 
 
 @numba.njit(**INLINE)
-def apply_faults(t, u, w, p):
-    """Actuator faults (Remark 10): multiplicative/additive on thrust and torques after fault_t0."""
+def turbulence_sample(k, pt, turb):
+    """The turbulence sample of integration step k: sample k // turb_every, held over its
+    interval [j/rate, (j+1)/rate) (the integer step count, not t * rate, picks it: no
+    sample is skipped by the rounding of t)."""
+    if turb.shape[0] == 0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    j = min(k // pt.turb_every, turb.shape[0] - 1)
+    return turb[j, 0], turb[j, 1], turb[j, 2], turb[j, 3], turb[j, 4], turb[j, 5]
+
+
+@numba.njit(**INLINE)
+def disturbance3(t, h, k, pt, turb, dtau):
+    """External disturbance w at the RK4 stage times t, t + h/2, t + h of step k.
+
+    The Sec. 5 steady-plus-cosine profile and the optional 1-cosine gust are smooth
+    functions of time and are evaluated at each stage (RK4 keeps its fourth order); the
+    turbulence sample (:func:`turbulence_sample`) and the actuator-fault torque ``dtau``
+    are held over the step.
+    """
+    tm, t1 = t + 0.5 * h, t + h
+    W = steady_wind3(t, tm, t1, pt.wind_base, pt.wind_c1, pt.wind_c2, pt.wind_c3, pt.wind_omega)
+    A, D, T0 = pt.gust_amplitude, pt.gust_duration, pt.gust_start
+    tb = turbulence_sample(k, pt, turb)
+    return (_wind(W[0], one_minus_cosine_gust(t, A, D, T0), tb, dtau, pt),
+            _wind(W[1], one_minus_cosine_gust(tm, A, D, T0), tb, dtau, pt),
+            _wind(W[2], one_minus_cosine_gust(t1, A, D, T0), tb, dtau, pt))
+
+
+@numba.njit(**INLINE)
+def apply_faults(t, u, p):
+    """Actuator faults (Remark 10) after fault_t0, held over the step like the inputs:
+    multiplicative/additive on the thrust u[0] (in place) and on the torques (returned as
+    the body torque added to d_tau, N m)."""
     if t < p.fault_t0:
-        return
+        return 0.0, 0.0, 0.0
     shape = np.cos(p.fault_omega * (t - p.fault_t0)) if p.fault_omega > 0.0 else 1.0
     tau = tau_gamma_of(u, p)
     u[0] = p.fault_thrust_mult * u[0] + p.fault_thrust_add * shape
-    w[3] += (p.fault_torque_mult - 1.0) * tau[0] + p.fault_torque_add_1 * shape
-    w[4] += (p.fault_torque_mult - 1.0) * tau[1] + p.fault_torque_add_2 * shape
-    w[5] += (p.fault_torque_mult - 1.0) * tau[2] + p.fault_torque_add_3 * shape
+    return ((p.fault_torque_mult - 1.0) * tau[0] + p.fault_torque_add_1 * shape,
+            (p.fault_torque_mult - 1.0) * tau[1] + p.fault_torque_add_2 * shape,
+            (p.fault_torque_mult - 1.0) * tau[2] + p.fault_torque_add_3 * shape)
 
 
 @numba.njit(**KERNEL)
@@ -239,8 +259,8 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
     """Steps k0 .. k0+n-1 of a run with the rotor inputs ``u`` held (ZOH): the one plant
     step of the engine's loop and of the gym environment.
 
-    Per step k (t = t0 + k h): the disturbance w(t) (turbulence sample k // turb_every) and
-    the applied inputs (actuator faults); a log row every ``log_every`` steps; the events
+    Per step k (t = t0 + k h): the applied inputs (actuator faults) and the disturbance at
+    the RK4 stage times (:func:`disturbance3`); a log row every ``log_every`` steps; the events
     (the initial state at k = 0, touchdown, the end of the duration at k = n_steps); RK4;
     divergence and the envelope. ``u`` (7) is [T_m, T_t, a_s, b_s, Pi_1 (3)]; ``out`` the
     controller output (phase, arming and diagnostics are read). Returns (status, info,
@@ -248,13 +268,13 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
     """
     x_n, k1, k2, k3, k4, xs = (work[1, :N_X], work[2, :N_X], work[3, :N_X], work[4, :N_X],
                                work[5, :N_X], work[6, :N_X])
-    ua, w, rel, dtrue = work[9, :7], work[10, :6], work[11, :12], work[12, :6]
+    ua, rel, dtrue = work[9, :7], work[11, :12], work[12, :6]
     for k in range(k0, k0 + n):
         t = t0 + k * h
-        disturbance(t, k, pt, turb, w)
         for i in range(7):
             ua[i] = u[i]
-        apply_faults(t, ua, w, pt)
+        dtau = apply_faults(t, ua, pt)
+        w, w_m, w_1 = disturbance3(t, h, k, pt, turb, dtau)
         if log_every > 0 and k % log_every == 0 and n_log < log.shape[0]:
             relative_state(x, rel)
             row = log[n_log]
@@ -287,8 +307,8 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
             return STATUS_TOUCHDOWN, -1, k, n_log, t
         if k == n_steps:
             return STATUS_RUNNING, -1, k + 1, n_log, t
-        rk4_plant(t, x, (ua[0], ua[1], ua[2], ua[3], ua[4], ua[5], ua[6]),
-                  (w[0], w[1], w[2], w[3], w[4], w[5]), pt, h, x_n, k1, k2, k3, k4, xs)
+        rk4_plant(t, x, (ua[0], ua[1], ua[2], ua[3], ua[4], ua[5], ua[6]), w, w_m, w_1, pt, h,
+                  x_n, k1, k2, k3, k4, xs)
         ev, info = state_event(x_n, pt)
         if ev == STATUS_RUNNING or ev == STATUS_LEFT_ENVELOPE:
             for i in range(N_X):
@@ -405,13 +425,14 @@ def _run_batch(t0, X0, C, PT, pn, user, turb, noise, n_steps, h, ctrl_every, log
 
 
 def make_rk4(f):
-    """Compiled RK4 step ``step(t, x, u, w, p, h, out)`` for the right-hand side ``f``."""
+    """Compiled RK4 step ``step(t, x, u, w0, wm, w1, p, h, out)`` for the right-hand side ``f``."""
     core = numba.njit(nogil=True, error_model="numpy")(specialise(_rk4_step, f=f))
 
     @numba.njit(nogil=True, error_model="numpy")
-    def step(t, x, u, w, p, h, out):
+    def step(t, x, u, w0, wm, w1, p, h, out):
         n = x.shape[0]
-        core(t, x, u, w, p, h, out, np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+        core(t, x, u, w0, wm, w1, p, h, out, np.empty(n), np.empty(n), np.empty(n), np.empty(n),
+             np.empty(n))
 
     return step
 
@@ -422,8 +443,47 @@ run_batch = numba.njit(**KERNEL)(specialise(
 _USER_KERNELS = {}
 
 
+WARM_MARKER = ".shipland-kernels-compiled"
+_warm_checked = False
+
+
+def _warm():
+    """Compile the built-in batch kernel into the on-disk cache (run in a child process)."""
+    from shipland.config.scenario import load_scenario
+    from shipland.sim.simulate import simulate
+
+    simulate(load_scenario("landing", ["sim.duration=0.01"]), threads=1)
+    marker = Path(numba.config.CACHE_DIR) / WARM_MARKER
+    marker.write_text("the built-in kernels of this source version are in this cache\n")
+
+
+def ensure_compiled(notify=None):
+    """Make sure the built-in kernels run from the on-disk cache, in this process too.
+
+    Why: with the FMA contraction of ``core.jit.FAST``, code that numba JIT-compiles and
+    runs in one process differs in the last bit from the same kernel loaded from its cache
+    (the backend fuses differently), and a sliding-mode loop amplifies that. So on a cold
+    cache the kernels are compiled in a child process, and every process, this one
+    included, loads the same cached code: results do not depend on which process compiled
+    first (a resumed study, dask workers, the CLI and the library agree bit for bit).
+    ``notify()`` is called once before a compilation (the CLI shows a notice). Where the
+    cache cannot be written, the kernels compile in this process as usual.
+    """
+    global _warm_checked
+    if _warm_checked or os.environ.get("SHIPLAND_WARM_CHILD") or numba.config.DISABLE_JIT:
+        return
+    _warm_checked = True
+    if (Path(numba.config.CACHE_DIR) / WARM_MARKER).exists():
+        return
+    if notify is not None:
+        notify()
+    subprocess.run([sys.executable, "-c", "from shipland.sim.engine import _warm; _warm()"],
+                   env=dict(os.environ, SHIPLAND_WARM_CHILD="1"), capture_output=True)
+
+
 def batch_kernel(control=None):
     """The compiled batch loop for ``control`` (None: the built-in controllers, cached on disk)."""
+    ensure_compiled()
     if control is None:
         return run_batch
     if control not in _USER_KERNELS:

@@ -24,7 +24,8 @@ STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = 
 #: in the order they are drawn
 TRUTH_DRAWS = (("mass_pct", ("m",)), ("inertia_pct", ("I_x", "I_y", "I_z")),
                ("rotor_pct", ("C_m", "D_m", "C_t", "D_t", "M_a", "L_b")))
-DRAW_NAMES = tuple(f"{name}_factor" for _, names in TRUTH_DRAWS for name in names)
+DRAW_NAMES = tuple(f"{'mass' if name == 'm' else name}_factor"
+                   for _, names in TRUTH_DRAWS for name in names)
 
 
 def run_seed(root_seed, run):
