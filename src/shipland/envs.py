@@ -33,6 +33,7 @@ from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.sim.engine import N_WORK, advance, sample, touched_down
 from shipland.sim.realize import realize
 from shipland.sim.records import pack_nominal
+from shipland.sim.result import touchdown_safe
 
 ENV_ID = "ShipLanding-v0"
 ACTIONS = ("wrench", "normalized", "rotor")
@@ -264,12 +265,12 @@ class ShipLandingEnv(gymnasium.Env):
         if status == L.STATUS_TOUCHDOWN:
             m = self.scenario.mission
             x, y = float(rel[0]), float(rel[1])
+            xs = self.state
             touchdown = {"time_s": self.t, "x": x, "y": y, "radius": math.hypot(x, y),
                          "vz": float(rel[5]), "phi": float(rel[6]), "theta": float(rel[7]),
-                         "psi": float(rel[8])}
-            touchdown["success"] = bool(
-                touchdown["radius"] <= m.success_radius and abs(touchdown["vz"]) <= m.max_sink_rate
-                and max(abs(rel[6]), abs(rel[7]), abs(rel[8])) <= math.radians(m.max_attitude_deg))
+                         "psi": float(rel[8]), "deck_phi": float(xs[15]),
+                         "deck_theta": float(xs[16]), "deck_vz": float(xs[5] - rel[5])}
+            touchdown["success"] = touchdown_safe(touchdown, m)
             if touchdown["success"]:
                 reward += self.success_bonus
             terminated = True

@@ -183,6 +183,20 @@ class AdaptiveSMCSpec:
 
 
 @dataclass(frozen=True)
+class TrackingSpec:
+    sink_rate: float = spec(0.5, "m/s", "tracking descent: largest reference sink rate", **POS)
+    touchdown_sink_rate: float = spec(0.15, "m/s", "tracking descent: reference sink rate at the deck", **POS)
+    slow_height: float = spec(0.3, "m", "tracking descent: below this reference height the sink rate falls linearly to touchdown_sink_rate", **POS)
+    sink_accel: float = spec(0.5, "m/s^2", "tracking descent: largest reference vertical acceleration", **POS)
+    below_deck: float = spec(0.05, "m", "tracking descent: the reference keeps sinking to this depth below the deck (contact is sure)", **NONNEG)
+    climb_rate: float = spec(0.5, "m/s", "wave-off: reference climb rate back to the hover point", **POS)
+    align_height: float = spec(0.15, "m", "tracking descent: below this reference height the roll and pitch commands blend into the deck's", **POS)
+    align_yaw: bool = spec(True, "", "tracking descent: the yaw command turns from psi_1d to the deck's yaw during the descent")
+    alpha: tuple = spec([0.02, 1.3], "", "tracking descent position NTSM gains [alpha_s (surface), alpha_r (reaching)] (defaults: the RPC's alpha_1, alpha_2)", n=2, **POS)
+    beta: tuple = spec([0.5, 1.3], "", "tracking descent position NTSM gains [beta_s, beta_r] (defaults: the RPC's beta_1, beta_2)", n=2, **POS)
+
+
+@dataclass(frozen=True)
 class ControlSpec:
     law: str = spec("fixed-time", "", "sliding law", choices=tuple(L.LAWS))
     fidelity: str = spec("robust", "", "'paper' (printed law, typos fixed), 'ideal-outer-loop' "
@@ -208,6 +222,10 @@ class ControlSpec:
     finite_time: FiniteTimeSpec = section(FiniteTimeSpec)
     adaptive_smc: AdaptiveSMCSpec = section(AdaptiveSMCSpec)
     open_loop_u: tuple = spec([0.0, 0.0, 0.0, 0.0], "N, N, rad, rad", "open-loop rotor inputs; all 0 = hover trim", n=4)
+    descent: str = spec("paper", "", "descent law: 'paper' (RAC, Sec. 4.2: altitude and relative attitude) or "
+                        "'tracking' (RPC position loop on a sinking deck-relative reference; docs/controllers.md)",
+                        choices=tuple(L.DESCENTS))
+    tracking: TrackingSpec = section(TrackingSpec)
     user: dict = table("gains of a user controller: name = number or list of numbers, passed to "
                        "it as a record (docs/controllers.md); unused by the built-in laws")
 
@@ -226,6 +244,18 @@ class MissionSpec:
     success_radius: float = spec(0.45, "m", "landing requirement R (Sec. 5.2)", **POS)
     max_sink_rate: float = spec(0.5, "m/s", "touchdown sink-rate limit (our choice; docs/claims.md)", **POS)
     max_attitude_deg: float = spec(5.0, "deg", "touchdown relative-attitude limit (our choice)", **POS)
+    max_deck_inclination_deg: float = spec(10.0, "deg", "touchdown deck-inclination limit (deck roll and pitch, our choice)", **POS)
+    hover_timeout_s: float = spec(0.0, "s", "hover-switch fallback after this long in the approach (0 = none)", **NONNEG)
+    hover_fallback: str = spec("relax", "", "after hover_timeout_s: 'relax' (tolerances x hover_relax_factor) or "
+                               "'wave-off' (end the mission as waved_off)", choices=tuple(L.FALLBACKS))
+    hover_relax_factor: float = spec(2.0, "", "factor on the hover tolerances after hover_timeout_s", lo=1.0)
+    wave_off: bool = spec(False, "", "safety monitor: abort a descent that will not meet the touchdown limits, climb back, retry")
+    max_attempts: int = spec(3, "", "descents allowed (wave-off)", lo=1, hi=100, integer=True)
+    decision_height: float = spec(0.15, "m", "wave-off: below this relative height the descent is committed", **NONNEG)
+    abort_radius: float = spec(0.35, "m", "wave-off: predicted touchdown radius above which the descent is aborted", **POS)
+    abort_sink_rate: float = spec(0.8, "m/s", "wave-off: relative sink rate above which the descent is aborted", **POS)
+    abort_tilt_deg: float = spec(20.0, "deg", "wave-off: helicopter tilt above which the descent is aborted", lo=0.0, lo_open=True, hi=89.0)
+    abort_attitude_deg: float = spec(8.0, "deg", "wave-off: predicted relative attitude at touchdown above which the descent is aborted", **POS)
 
 
 @dataclass(frozen=True)
@@ -250,7 +280,19 @@ class NoiseSpec:
     position_std: float = spec(0.0, "m", "measurement noise on the relative position", **NONNEG)
     velocity_std: float = spec(0.0, "m/s", "measurement noise on the relative velocity", **NONNEG)
     attitude_std: float = spec(0.0, "rad", "measurement noise on the attitude", **NONNEG)
+    rate_std: float = spec(0.0, "rad/s", "measurement noise on the body rates Omega_1", **NONNEG)
+    position_bias_std: float = spec(0.0, "m", "per-run constant bias of the position measurement (normal, std per axis)", **NONNEG)
+    velocity_bias_std: float = spec(0.0, "m/s", "per-run constant bias of the velocity measurement", **NONNEG)
+    attitude_bias_std: float = spec(0.0, "rad", "per-run constant bias of the attitude measurement", **NONNEG)
     delay: float = spec(0.0, "s", "measurement delay (rounded to control samples)", lo=0.0, hi=10.0)
+
+
+@dataclass(frozen=True)
+class ActuatorSpec:
+    enabled: bool = spec(False, "", "actuator dynamics in the truth plant (off: the rotors see the commands)")
+    time_constant: tuple = spec([0.02, 0.02, 0.02, 0.02], "s", "first-order lag per rotor input [T_m, T_t, a_s, b_s]", n=4, **POS)
+    rate_limit: tuple = spec([1000.0, 300.0, 5.0, 5.0], "N/s, N/s, rad/s, rad/s", "rate limit per rotor input", n=4, **POS)
+    saturate: bool = spec(True, "", "clip the actuator outputs to control.limits (thrust, tail thrust, flapping)")
 
 
 @dataclass(frozen=True)
@@ -261,6 +303,9 @@ class DispersionSpec:
     mass_pct: float = spec(0.0, "%", "uniform +/- mass uncertainty", lo=0.0, hi=50.0)
     inertia_pct: float = spec(0.0, "%", "uniform +/- inertia uncertainty", lo=0.0, hi=50.0)
     rotor_pct: float = spec(0.0, "%", "uniform +/- rotor constants (C_m, D_m, C_t, D_t, M_a, L_b)", lo=0.0, hi=50.0)
+    cg_offset: tuple = spec([0.0, 0.0, 0.0], "m", "uniform +/- centre-of-gravity offset per body axis [x, y, z]", n=3, lo=0.0, hi=0.5)
+    main_efficiency_pct: float = spec(0.0, "%", "uniform +/- main-rotor thrust efficiency", lo=0.0, hi=50.0)
+    tail_efficiency_pct: float = spec(0.0, "%", "uniform +/- tail-rotor thrust efficiency", lo=0.0, hi=50.0)
 
 
 @dataclass(frozen=True)
@@ -278,6 +323,7 @@ class Scenario:
     envelope: EnvelopeSpec = section(EnvelopeSpec)
     faults: FaultSpec = section(FaultSpec)
     noise: NoiseSpec = section(NoiseSpec)
+    actuator: ActuatorSpec = section(ActuatorSpec)
     dispersion: DispersionSpec = section(DispersionSpec)
 
     def to_toml(self):
@@ -445,6 +491,16 @@ def _mission_errors(sc):
     """Phase logic: switch, touchdown threshold, desired height, initial state inside the envelope."""
     errors = []
     mi, s = sc.mission, sc.sim
+    if mi.wave_off and mi.mode != "landing":
+        errors.append(f"mission.wave_off: a wave-off climbs back to the hover point: it needs "
+                      f"mission.mode = 'landing' (got {mi.mode!r})")
+    if mi.wave_off and not mi.decision_height < sc.control.xi_d[2]:
+        errors.append(f"mission.decision_height: {mi.decision_height:g} m must be below the hover "
+                      f"height control.xi_d[2] = {sc.control.xi_d[2]:g} m")
+    tr = sc.control.tracking
+    if not tr.touchdown_sink_rate <= tr.sink_rate:
+        errors.append(f"control.tracking.touchdown_sink_rate: {tr.touchdown_sink_rate:g} m/s must not "
+                      f"exceed control.tracking.sink_rate = {tr.sink_rate:g} m/s")
     if mi.mode == "landing" and mi.switch == "time" and not mi.t_switch < s.duration:
         errors.append(f"mission.t_switch: {mi.t_switch:g} s must lie inside sim.duration = "
                       f"{s.duration:g} s")
@@ -598,7 +654,8 @@ def _angles(values, order):
 
 
 def to_state(sc, varrho):
-    """Initial plant state x0 (24) and the ship wave quantities (zeta, vartheta)."""
+    """Initial plant state x0 (28; the actuator outputs x0[24:28] are set by the engine to
+    the first command) and the ship wave quantities (zeta, vartheta)."""
     ini = sc.initial
     eta_1 = _angles(ini.eta_1, ini.angle_order)
     eta_2 = _angles(ini.eta_2, ini.angle_order)
@@ -613,5 +670,6 @@ def to_state(sc, varrho):
         V_2[2] += r[0]
         Omega_2[0] += r[1]
         Omega_2[1] += r[2]
-    x0 = np.concatenate([ini.xi_1, ini.V_1, eta_1, ini.Omega_1, ini.xi_2, eta_2, V_2, Omega_2])
+    x0 = np.concatenate([ini.xi_1, ini.V_1, eta_1, ini.Omega_1, ini.xi_2, eta_2, V_2, Omega_2,
+                         np.zeros(4)])
     return x0.astype(float), zeta, vartheta

@@ -30,9 +30,10 @@ from shipland.control.ntsm import (LawTerms, NTSMGains, Surface, adaptive_smc, a
                                    finite_time, ntsm_input3, ntsm_terms3, ntsm_terms3x2)
 from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
 from shipland.core.jit import FAST, INLINE
-from shipland.core.layout import (LAW_FIXED_TIME, LAW_FINITE_TIME, LAW_OPEN_LOOP,
-                                  MISSION_APPROACH, MISSION_DESCENT, PHASE_APPROACH,
-                                  PHASE_DESCENT, SWITCH_HOVER, Y_ACC, Y_REL)
+from shipland.core.layout import (DESCENT_TRACKING, FALLBACK_RELAX, LAW_FIXED_TIME,
+                                  LAW_FINITE_TIME, LAW_OPEN_LOOP, MISSION_APPROACH,
+                                  MISSION_DESCENT, PHASE_APPROACH, PHASE_DESCENT,
+                                  PHASE_WAVE_OFF, SWITCH_HOVER, Y_ACC, Y_REL)
 from shipland.core.vmath import cos3
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import ship_inertial_acceleration
@@ -53,9 +54,17 @@ C_Z7 = 24            # RAC observer (32): varsigma_7 (3), varsigma_8 = d_hat_4 (
 C_Z8 = 27
 C_KHAT = 30          # adaptive SMC gains (6: x, y, z, phi, theta, psi)
 C_REF = 36           # attitude reference of the last sample (3): the hover criterion
-N_C_BUILTIN = 39
+C_ZREF = 39          # tracking / wave-off reference: relative height, its rate
+C_VZREF = 40
+C_T_APPROACH = 41    # when the current approach began (hover-switch fallback)
+C_RELAXED = 42       # 1 once the hover tolerances are relaxed (fallback)
+C_GAVE_UP = 43       # 1 once the mission stopped trying to land (stays in hover)
+C_HOVER_SEEN = 44    # 1 once the position error came within the hover tolerance
+C_RPC_RESTART = 45   # 1: RPC's filter and observer rates restart from the measurement
+C_Z0 = 46            # relative height at the start of the tracking descent
+N_C_BUILTIN = 47
 
-GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
+GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE, GROUP_TRACK = 0, 1, 2, 3, 4
 
 
 @numba.njit(**INLINE)
@@ -68,6 +77,10 @@ def group_gains(group, p):
     if group == GROUP_ATTITUDE:
         return (NTSMGains(p.alpha_3, p.beta_3, p.alpha_4, p.beta_4, p.ea_3, p.eb_3, p.ec_3,
                           p.ea_4, p.eb_4, p.varpi_2), (p.k_alpha_2, p.k_beta_2, p.asmc_c_2))
+    if group == GROUP_TRACK:  # the tracking descent's position loop (exponents of 1/2)
+        return (NTSMGains(p.trk_alpha_s, p.trk_beta_s, p.trk_alpha_r, p.trk_beta_r, p.ea_1,
+                          p.eb_1, p.ec_1, p.ea_2, p.eb_2, p.varpi_1),
+                (p.k_alpha_1, p.k_beta_1, p.asmc_c_1))
     if group == GROUP_ALTITUDE:
         return (NTSMGains(p.alpha_5, p.beta_5, p.alpha_6, p.beta_6, p.ea_5, p.eb_5, p.ec_5,
                           p.ea_6, p.eb_6, p.varpi_3), (p.k_alpha_3, p.k_beta_3, p.asmc_c_3))
@@ -215,8 +228,16 @@ def apply_limits(u, p):
 
 
 @numba.njit(**FAST)
-def rpc_step(t, c, y, p, out):
-    """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10)."""
+def rpc_step(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w):
+    """Relative position control (Eqs. 8-24) with observers (11), (12) and filter (10),
+    on the deck-relative reference r(t) (3-tuples r, r_dot, r_ddot; the paper's approach:
+    r = xi_d constant) with the position gains of ``pos_group``, the yaw command ``psi_d``
+    (the paper: psi_1d) and the weight ``att_w`` in [0, 1] with which the roll and pitch
+    commands of Eq. (20) are replaced by the measured deck roll and pitch (the paper: 0).
+
+    The error is e = xi - r, its rate v = V - r_dot, so Eq. (8) reads
+    e_ddot = F1 - r_ddot + Pi1 + d1: the reference acceleration is a known term of F1.
+    """
     # 3-vectors are read from y and c as values (vec3) and stored back (put3): an array
     # slice would cost two atomic reference-count updates per use in the step loop.
     h = p.T_s
@@ -224,10 +245,11 @@ def rpc_step(t, c, y, p, out):
     eta1 = vec3(y, 6)
     Om1 = vec3(y, 9)
     # outer loop, Eq. (8): dxi_ddot = F1 + Pi1 + d1
-    e = (y[Y_REL] - p.x_d, y[Y_REL + 1] - p.y_d, y[Y_REL + 2] - p.z_d)
-    v = vec3(y, Y_REL + 3)
-    F1 = (-a2[0], -a2[1], -p.g - a2[2])  # Eq. (8)
-    init = c[C_INIT] == 0.0
+    e = (y[Y_REL] - r[0], y[Y_REL + 1] - r[1], y[Y_REL + 2] - r[2])
+    v = (y[Y_REL + 3] - r_dot[0], y[Y_REL + 4] - r_dot[1], y[Y_REL + 5] - r_dot[2])
+    F1 = (-a2[0] - r_ddot[0], -a2[1] - r_ddot[1], -p.g - a2[2] - r_ddot[2])  # Eq. (8)
+    init = c[C_INIT] == 0.0 or c[C_RPC_RESTART] != 0.0
+    c[C_RPC_RESTART] = 0.0
     X1_k = vec3(c, C_X1)
     X2_k = (0.0, 0.0, 0.0) if init else vec3(c, C_X2)  # X2(0) = 0
     W, eta1_dot, Fa = attitude_terms(eta1, Om1, p)
@@ -238,20 +260,26 @@ def rpc_step(t, c, y, p, out):
     paired = not p.filter_literal and not init
     e2 = (eta1[0] - X1_k[0], eta1[1] - X1_k[1], eta1[2] - X1_k[2])
     if paired:
-        T1, T2 = law_terms3x2(GROUP_POSITION, e, v, GROUP_ATTITUDE, e2, meas2, p)
+        T1, T2 = law_terms3x2(pos_group, e, v, GROUP_ATTITUDE, e2, meas2, p)
     else:
-        T1 = law_terms3(GROUP_POSITION, e, v, p)
+        T1 = law_terms3(pos_group, e, v, p)
         T2 = T1  # computed below, after eta_d
-    Pi1, s1, k1 = law3(GROUP_POSITION, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p)
+    Pi1, s1, k1 = law3(pos_group, e, v, F1, vec3(c, C_Z2), vec3(c, C_KHAT), T1, p)
     put3(c, C_KHAT, k1)
     if p.guard:
         Pi1 = thrust_guard(Pi1, p)
     nP = np.sqrt(Pi1[0] ** 2 + Pi1[1] ** 2 + Pi1[2] ** 2)
     T_m = p.m * nP  # Eq. (20)
-    sp, cp = p.sin_psi_1d, p.cos_psi_1d
+    if psi_d == p.psi_1d:  # the paper's constant yaw: sin and cos of it are record constants
+        sp, cp = p.sin_psi_1d, p.cos_psi_1d
+    else:
+        sp, cp = np.sin(psi_d), np.cos(psi_d)
     eta_d = (np.arcsin(clamp((Pi1[0] * sp - Pi1[1] * cp) / nP, -1.0, 1.0)),  # Eq. (20)
              np.arctan((Pi1[0] * cp + Pi1[1] * sp) / Pi1[2]),  # Eq. (20)
-             p.psi_1d)
+             psi_d)
+    if att_w > 0.0:  # tracking descent near the deck: roll and pitch blend into the deck's
+        eta_d = ((1.0 - att_w) * eta_d[0] + att_w * y[15],
+                 (1.0 - att_w) * eta_d[1] + att_w * y[16], psi_d)
     # command filter, Eq. (10); its pre-step output is the reference of this sample
     if init:
         X1_k = eta_d  # X1(0) = eta_1d(0)
@@ -359,16 +387,16 @@ def rac_step(t, c, y, p, out):
 
 
 @numba.njit(**FAST)
-def hover_reached(y, c, p):
+def hover_reached(y, c, p, f):
     """Hover criterion: |dxi| < tol, |dxi_dot| < tol and |deta_1| < tol (docs/corrections.md §7), the
-    attitude error against the reference of the last sample."""
+    attitude error against the reference of the last sample; tolerances times f."""
     r = Y_REL
     e = np.sqrt((y[r] - p.x_d) ** 2 + (y[r + 1] - p.y_d) ** 2 + (y[r + 2] - p.z_d) ** 2)
     v = np.sqrt(y[r + 3] ** 2 + y[r + 4] ** 2 + y[r + 5] ** 2)
     a = 0.0
     for i in range(3):
         a += (y[6 + i] - c[C_REF + i]) ** 2
-    return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
+    return e < f * p.hover_pos_tol and v < f * p.hover_vel_tol and np.sqrt(a) < f * p.hover_att_tol
 
 
 @numba.njit(**FAST)
@@ -381,32 +409,155 @@ def open_loop_step(t, c, y, p, out):
 
 
 @numba.njit(**FAST)
-def builtin_control(t, c, y, p, user, out):
-    """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC.
+def descent_reference(c, p):
+    """Advance the tracking descent's reference one sample: relative height z_r and rate
+    v_r with |dv_r/dt| <= sink_accel, v_r -> -v_target(z_r), where
+    v_target = v_td + (v_max - v_td) min(1, z_r / slow_height) (v_td at the deck), down to
+    below_deck under the deck. Returns (r, r_dot, r_ddot) (3-tuples, deck-relative)."""
+    z, vz, T = c[C_ZREF], c[C_VZREF], p.T_s
+    frac = min(1.0, max(0.0, z / p.trk_slow_height))
+    target = -(p.trk_td_sink_rate + (p.trk_sink_rate - p.trk_td_sink_rate) * frac)
+    if z <= -p.trk_below_deck:
+        target = 0.0
+    dv = min(max(target - vz, -p.trk_sink_accel * T), p.trk_sink_accel * T)
+    c[C_VZREF] = vz + dv
+    c[C_ZREF] = max(z + T * c[C_VZREF], -p.trk_below_deck)
+    return (p.x_d, p.y_d, c[C_ZREF]), (0.0, 0.0, c[C_VZREF]), (0.0, 0.0, dv / T)
 
-    Phase (``out.phase``): PHASE_APPROACH under RPC, PHASE_DESCENT under RAC; touchdown is
-    armed in the descent only.
+
+@numba.njit(**FAST)
+def descent_attitude(c, y, p):
+    """The tracking descent's attitude commands: yaw from psi_1d to the deck's yaw as the
+    reference sinks from its start height to align_height, then the roll/pitch weight from
+    0 to 1 as it sinks from align_height to the deck. Returns (psi_d, att_w)."""
+    z, z0, za = c[C_ZREF], c[C_Z0], p.trk_align_height
+    w_yaw = min(1.0, max(0.0, (z0 - z) / max(z0 - za, 1e-9))) if p.trk_align_yaw else 0.0
+    return (1.0 - w_yaw) * p.psi_1d + w_yaw * y[17], min(1.0, max(0.0, (za - z) / za))
+
+
+@numba.njit(**FAST)
+def climb_reference(c, p):
+    """Advance the wave-off reference one sample: climb at climb_rate (reached with the
+    descent's bounded acceleration) back to the hover height z_d."""
+    z, vz, T = c[C_ZREF], c[C_VZREF], p.T_s
+    target = p.trk_climb_rate if z < p.z_d else 0.0
+    dv = min(max(target - vz, -p.trk_sink_accel * T), p.trk_sink_accel * T)
+    c[C_VZREF] = vz + dv
+    c[C_ZREF] = min(z + T * c[C_VZREF], p.z_d)
+    if c[C_ZREF] >= p.z_d:
+        c[C_VZREF] = 0.0
+    return (p.x_d, p.y_d, c[C_ZREF]), (0.0, 0.0, c[C_VZREF]), (0.0, 0.0, dv / T)
+
+
+@numba.njit(**FAST)
+def descent_unsafe(y, c, p):
+    """Safety monitor of a descent above the decision height, from the measurement: True
+    when the predicted touchdown would break a limit: radius (horizontal position +
+    velocity x time to go), relative sink rate, tilt, attitude tracking (|eta_1 - command|
+    in roll or pitch), or the deck's roll or pitch at touchdown (angle + rate x time to go)
+    beyond max_deck_inclination."""
+    r = Y_REL
+    z, vz = y[r + 2], y[r + 5]
+    if z <= p.decision_height:
+        return False
+    sink = max(-vz, p.trk_td_sink_rate)
+    tgo = min(z / sink, 3.0)
+    px, py = y[r] + y[r + 3] * tgo - p.x_d, y[r + 1] + y[r + 4] * tgo - p.y_d
+    track = max(abs(y[6] - c[C_REF]), abs(y[7] - c[C_REF + 1]))
+    deck_rate = matvec(R_r(vec3(y, 15)), vec3(y, 21))
+    deck = max(abs(y[15] + deck_rate[0] * tgo), abs(y[16] + deck_rate[1] * tgo))
+    return (np.sqrt(px * px + py * py) > p.abort_radius or -vz > p.abort_sink_rate
+            or abs(y[6]) > p.abort_tilt or abs(y[7]) > p.abort_tilt
+            or track > p.abort_attitude or deck > p.max_deck_inclination)
+
+
+@numba.njit(**FAST)
+def _start_descent(t, c, y, p, out):
+    """Approach -> descent: the descent law takes over continuously."""
+    out.phase = PHASE_DESCENT
+    out.attempts += 1
+    if p.descent == DESCENT_TRACKING:  # the sinking reference starts where the helicopter is
+        c[C_ZREF] = y[Y_REL + 2]
+        c[C_Z0] = y[Y_REL + 2]
+        c[C_VZREF] = 0.0
+    else:  # continuous hand-over: RAC observers start from the RPC estimates
+        c[C_Z5] = y[Y_REL + 5]
+        c[C_Z6] = c[C_Z2 + 2]
+        for i in range(3):
+            c[C_Z7 + i] = y[Y_REL + 9 + i]
+            c[C_Z8 + i] = c[C_Z4 + i]
+
+
+@numba.njit(**FAST)
+def _wave_off(t, c, y, p, out):
+    """Descent -> wave-off: climb back to the hover point under RPC (after the paper's
+    descent the RPC observers and filter restart from the measurement and the RAC estimates)."""
+    out.phase = PHASE_WAVE_OFF
+    out.wave_offs += 1
+    if out.attempts >= p.max_attempts:
+        c[C_GAVE_UP] = 1.0
+    if p.descent != DESCENT_TRACKING:  # the climb starts where the helicopter is
+        c[C_ZREF] = y[Y_REL + 2]
+        c[C_VZREF] = y[Y_REL + 5]
+        c[C_Z2 + 2] = c[C_Z6]  # the RAC estimates d_hat_3, d_hat_4 carry over
+        for i in range(3):
+            c[C_Z4 + i] = c[C_Z8 + i]
+        c[C_RPC_RESTART] = 1.0
+
+
+@numba.njit(**FAST)
+def builtin_control(t, c, y, p, user, out):
+    """The mission: approach under RPC to the hover point, switch (time or hover
+    criterion, with the hover-timeout fallback), descend (the paper's RAC or the tracking
+    descent), and, with ``mission.wave_off``, abort an unsafe descent, climb back and retry
+    up to ``mission.max_attempts`` times.
+
+    Phase (``out.phase``): approach (RPC), descent, wave-off (RPC on a climbing
+    reference); touchdown is armed in the descent and the wave-off.
     """
     if p.law == LAW_OPEN_LOOP:
         open_loop_step(t, c, y, p, out)
         return
     if c[C_INIT] == 0.0:
-        out.phase = PHASE_DESCENT if p.mission == MISSION_DESCENT else PHASE_APPROACH
+        out.phase = PHASE_APPROACH
+        c[C_T_APPROACH] = t
         for i in range(6):
             c[C_KHAT + i] = p.asmc_k0
-    elif out.phase == PHASE_APPROACH and p.mission != MISSION_APPROACH:
-        go = hover_reached(y, c, p) if p.switch_mode == SWITCH_HOVER else t >= p.t_switch
-        if go:
-            # continuous hand-over: RAC observers start from the RPC estimates
-            out.phase = PHASE_DESCENT
-            c[C_Z5] = y[Y_REL + 5]
-            c[C_Z6] = c[C_Z2 + 2]
-            for i in range(3):
-                c[C_Z7 + i] = y[Y_REL + 9 + i]
-                c[C_Z8 + i] = c[C_Z4 + i]
-    out.touchdown_armed = out.phase == PHASE_DESCENT
+        if p.mission == MISSION_DESCENT:
+            _start_descent(t, c, y, p, out)
+    elif out.phase == PHASE_APPROACH and p.mission != MISSION_APPROACH and c[C_GAVE_UP] == 0.0:
+        if p.hover_timeout > 0.0 and c[C_RELAXED] == 0.0 and t - c[C_T_APPROACH] > p.hover_timeout:
+            if p.hover_fallback == FALLBACK_RELAX:
+                c[C_RELAXED] = 1.0
+            else:  # wave-off: the landing is given up, the helicopter holds the hover point
+                c[C_GAVE_UP] = 1.0
+                out.wave_offs += 1
+        f = p.hover_relax if c[C_RELAXED] != 0.0 else 1.0
+        go = hover_reached(y, c, p, f) if p.switch_mode == SWITCH_HOVER else t >= p.t_switch
+        if go and c[C_GAVE_UP] == 0.0:
+            _start_descent(t, c, y, p, out)
+    elif out.phase == PHASE_DESCENT and p.wave_off and descent_unsafe(y, c, p):
+        _wave_off(t, c, y, p, out)
+    elif out.phase == PHASE_WAVE_OFF and c[C_ZREF] >= p.z_d:
+        out.phase = PHASE_APPROACH  # back at the hover height: hover, then retry
+        c[C_T_APPROACH] = t
     if out.phase == PHASE_APPROACH:
-        rpc_step(t, c, y, p, out)
+        if c[C_HOVER_SEEN] != 0.0:
+            out.t_hover += p.T_s
+        elif hover_reached(y, c, p, p.hover_relax):
+            c[C_HOVER_SEEN] = 1.0
+    out.touchdown_armed = out.phase != PHASE_APPROACH
+    if out.phase == PHASE_APPROACH:
+        rpc_step(t, c, y, p, out, (p.x_d, p.y_d, p.z_d), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                 GROUP_POSITION, p.psi_1d, 0.0)
+    elif out.phase == PHASE_WAVE_OFF:  # climb back with the paper's yaw, level of the deck
+        r, r_dot, r_ddot = climb_reference(c, p)
+        rpc_step(t, c, y, p, out, r, r_dot, r_ddot,
+                 GROUP_TRACK if p.descent == DESCENT_TRACKING else GROUP_POSITION, p.psi_1d, 0.0)
+    elif p.descent == DESCENT_TRACKING:
+        r, r_dot, r_ddot = descent_reference(c, p)
+        psi_d, att_w = descent_attitude(c, y, p)
+        rpc_step(t, c, y, p, out, r, r_dot, r_ddot, GROUP_TRACK, psi_d, att_w)
     else:
         rac_step(t, c, y, p, out)
     c[C_INIT] = 1.0

@@ -18,17 +18,26 @@ LAWS = {"open-loop": LAW_OPEN_LOOP, "fixed-time": LAW_FIXED_TIME,
 MISSION_APPROACH, MISSION_DESCENT, MISSION_LANDING = 0, 1, 2
 MISSIONS = {"approach": MISSION_APPROACH, "descent": MISSION_DESCENT, "landing": MISSION_LANDING}
 SWITCH_TIME, SWITCH_HOVER = 0, 1
-PHASE_APPROACH, PHASE_DESCENT = 0, 1  # controller output ``phase`` of the built-in mission
+DESCENT_PAPER, DESCENT_TRACKING = 0, 1
+DESCENTS = {"paper": DESCENT_PAPER, "tracking": DESCENT_TRACKING}
+FALLBACK_RELAX, FALLBACK_WAVE_OFF = 0, 1
+FALLBACKS = {"relax": FALLBACK_RELAX, "wave-off": FALLBACK_WAVE_OFF}
+# controller output ``phase`` of the built-in mission
+PHASE_APPROACH, PHASE_DESCENT, PHASE_WAVE_OFF = 0, 1, 2
+PHASE_NAMES = {PHASE_APPROACH: "approach", PHASE_DESCENT: "descent", PHASE_WAVE_OFF: "wave-off"}
 
-# --- plant state x (24) ----------------------------------------------------------------
-N_X = 24
+# --- plant state x (28) = helicopter (12) + ship (12) + actuator outputs (4) -----------------
+N_BODY = 24  # helicopter and ship: the part of x that is measured
+X_ACT = 24   # actuator outputs [T_m, T_t, a_s, b_s] (the rotor inputs the rotors see)
+N_X = 28
 X_NAMES = ([f"xi_1_{a}" for a in "xyz"] + [f"V_1_{a}" for a in "xyz"]
            + [f"eta_1_{a}" for a in ("phi", "theta", "psi")]
            + [f"Omega_1_{a}" for a in "xyz"]
            + [f"xi_2_{a}" for a in "xyz"] + [f"eta_2_{a}" for a in ("phi", "theta", "psi")]
-           + [f"V_2_{a}" for a in "xyz"] + [f"Omega_2_{a}" for a in "xyz"])
+           + [f"V_2_{a}" for a in "xyz"] + [f"Omega_2_{a}" for a in "xyz"]
+           + ["act_T_m", "act_T_t", "act_a_s", "act_b_s"])
 
-# --- measurement y (42) = x (24) + ship body accelerations [V_2_dot, Omega_2_dot] (6)
+# --- measurement y (42) = x[:24] + ship body accelerations [V_2_dot, Omega_2_dot] (6)
 #     + relative state [xi, V, eta, eta_dot] (12) computed from the (noisy) x -------------
 Y_ACC = 24
 Y_REL = 30
@@ -44,6 +53,9 @@ CONTROL_OUT_DTYPE = np.dtype([
     ("phase", np.int64),              # mission phase (built-in: 0 approach, 1 descent)
     ("touchdown_armed", np.bool_),    # touchdown is detected only while armed
     ("saturated", np.bool_),          # this sample's inputs were clipped to a limit
+    ("attempts", np.int64),           # descents started so far
+    ("wave_offs", np.int64),          # descents aborted (go-around)
+    ("t_hover", np.float64),          # time spent holding the hover point [s]
     ("eta_1d", np.float64, (3,)),     # attitude reference tracked [rad] (diagnostic)
     ("s", np.float64, (6,)),          # sliding variables, outer (3) and inner (3) (diagnostic)
     ("d_hat_f", np.float64, (3,)),    # translational disturbance estimate [m/s^2] (diagnostic)
@@ -72,18 +84,23 @@ def new_control_out():
 S_STATUS, S_T_END, S_INFO, S_TD_T, S_TD_X, S_TD_Y, S_TD_VZ = 0, 1, 2, 3, 4, 5, 6
 S_TD_PHI, S_TD_THETA, S_TD_PSI, S_T_SWITCH = 7, 8, 9, 10
 S_PEAK_TM, S_PEAK_TAU_X, S_PEAK_TAU_Y, S_PEAK_TAU_Z, S_SAT_TIME = 11, 12, 13, 14, 15
-N_S = 16
+S_ATTEMPTS, S_WAVE_OFFS, S_T_HOVER, S_PEAK_TILT = 16, 17, 18, 19
+S_TD_DECK_PHI, S_TD_DECK_THETA, S_TD_DECK_VZ = 20, 21, 22
+N_S = 23
 SUMMARY_NAMES = ("status_code", "t_end", "info", "td_time", "td_x", "td_y", "td_vz",
                  "td_phi", "td_theta", "td_psi", "t_switch", "peak_T_m",
-                 "peak_tau_x", "peak_tau_y", "peak_tau_z", "saturated_time")
+                 "peak_tau_x", "peak_tau_y", "peak_tau_z", "saturated_time", "attempts",
+                 "wave_offs", "t_hover", "peak_tilt", "td_deck_phi", "td_deck_theta", "td_deck_vz")
+assert len(SUMMARY_NAMES) == N_S
 
 # --- run status -------------------------------------------------------------------------
 STATUS_RUNNING, STATUS_TOUCHDOWN, STATUS_COMPLETED, STATUS_DIVERGED = 0, 1, 2, 3
-STATUS_LEFT_ENVELOPE, STATUS_TIMEOUT = 4, 5
+STATUS_LEFT_ENVELOPE, STATUS_TIMEOUT, STATUS_WAVED_OFF = 4, 5, 6
 INFO_DISTANCE = N_X  # S_INFO of left_envelope by distance (else the index of the bad state)
 STATUS_NAMES = {STATUS_RUNNING: "running", STATUS_TOUCHDOWN: "touchdown",
                 STATUS_COMPLETED: "completed", STATUS_DIVERGED: "diverged",
-                STATUS_LEFT_ENVELOPE: "left_envelope", STATUS_TIMEOUT: "timeout"}
+                STATUS_LEFT_ENVELOPE: "left_envelope", STATUS_TIMEOUT: "timeout",
+                STATUS_WAVED_OFF: "waved_off"}
 
 # --- logged channels --------------------------------------------------------------------
 REL_NAMES = ([f"xi_{a}" for a in "xyz"] + [f"V_{a}" for a in "xyz"]

@@ -58,11 +58,14 @@ from shipland.sim.realize import DRAW_NAMES
 FORMAT = "shipland-montecarlo/2"
 #: the truth draws of each run (model uncertainty the controller does not know)
 DRAW_FIELDS = DRAW_NAMES
-FLOAT_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
-                "t_end_s") + DRAW_FIELDS
-FIELDS = ("run", "seed", "status", "success", "touchdown_time_s", "x", "y", "radius", "vz",
-          "phi", "theta", "psi", "t_end_s", "reason") + DRAW_FIELDS
-FINAL_STATUSES = ("touchdown", "completed", "timeout", "diverged", "left_envelope")
+TOUCHDOWN_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
+                    "deck_phi", "deck_theta", "deck_vz")  # empty without a touchdown
+MISSION_FLOATS = ("hover_time_s", "peak_tilt_deg", "peak_thrust_N")
+INT_FIELDS = ("run", "seed", "attempts", "wave_offs")
+FLOAT_FIELDS = TOUCHDOWN_FIELDS + ("t_end_s",) + MISSION_FLOATS + DRAW_FIELDS
+FIELDS = (("run", "seed", "status", "success", "crashed") + TOUCHDOWN_FIELDS
+          + ("t_end_s", "reason", "attempts", "wave_offs") + MISSION_FLOATS + DRAW_FIELDS)
+FINAL_STATUSES = ("touchdown", "completed", "timeout", "waved_off", "diverged", "left_envelope")
 TIMING_KEYS = ("runs_per_s", "timing")  # the only non-reproducible keys of summary.json
 RADII = (0.4, 0.45)  # m, Fig. 14: "available" radius (D1) and the landing requirement R
 Z95 = 1.959963984540054
@@ -115,8 +118,16 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
                       if r["status"] == "touchdown" and r["radius"] is not None
                       and math.isfinite(r["radius"])], dtype=float)
     lo, hi = wilson_interval(k, n)
+    crashed = sum(1 for r in rows if r["crashed"])
+    sink = np.array([abs(r["vz"]) for r in rows if r["status"] == "touchdown"], dtype=float)
     out = {"scenario": scenario_name, "seed": seed, "n_runs": n, "counts": counts,
            "successes": k, "success_rate": k / n if n else None, "success_ci95": [lo, hi],
+           "landed": k, "crashed": crashed, "safe": n - crashed,
+           "safe_rate": (n - crashed) / n if n else None,
+           "safe_ci95": list(wilson_interval(n - crashed, n)),
+           "sink_rate_p95": float(np.percentile(sink, 95)) if sink.size else None,
+           "attempts_mean": float(np.mean([r["attempts"] for r in rows])) if n else None,
+           "wave_offs": int(sum(r["wave_offs"] for r in rows)),
            "touchdowns": int(radii.size),
            "radius_mean": float(radii.mean()) if radii.size else None,
            "radius_p95": float(np.percentile(radii, 95)) if radii.size else None,
@@ -136,14 +147,18 @@ def result_rows(result, root_seed):
     rows = []
     for i in range(result.n_runs):
         td = result.touchdown(i)
+        s = result.summaries[i]
         row = {"run": int(result.runs[i]), "seed": int(root_seed), "status": result.status(i),
-               "success": bool(result.success(i)),
-               "t_end_s": float(result.summaries[i, L.S_T_END]), "reason": result.reason(i)}
+               "success": bool(result.success(i)), "crashed": bool(result.crashed(i)),
+               "t_end_s": float(s[L.S_T_END]), "reason": result.reason(i),
+               "attempts": int(s[L.S_ATTEMPTS]), "wave_offs": int(s[L.S_WAVE_OFFS]),
+               "hover_time_s": float(s[L.S_T_HOVER]),
+               "peak_tilt_deg": float(np.degrees(s[L.S_PEAK_TILT])),
+               "peak_thrust_N": float(s[L.S_PEAK_TM])}
         if td is None:
-            row.update({f: None for f in FLOAT_FIELDS if f != "t_end_s"})
+            row.update({f: None for f in TOUCHDOWN_FIELDS})
         else:
-            row.update(touchdown_time_s=td["time_s"], x=td["x"], y=td["y"], radius=td["radius"],
-                       vz=td["vz"], phi=td["phi"], theta=td["theta"], psi=td["psi"])
+            row.update({f: td["time_s" if f == "touchdown_time_s" else f] for f in TOUCHDOWN_FIELDS})
         row.update(result.truth_draws(i))
         rows.append(row)
     return rows
@@ -152,7 +167,7 @@ def result_rows(result, root_seed):
 def _cell(field, v):
     if v is None:
         return ""
-    if field == "success":
+    if field in ("success", "crashed"):
         return "1" if v else "0"
     if field in FLOAT_FIELDS:
         return repr(float(v))  # shortest string that round-trips exactly
@@ -180,8 +195,10 @@ def parse_rows(text):
         if len(cells) != len(FIELDS):
             raise ValueError(f"row with {len(cells)} cells")
         r = dict(zip(FIELDS, cells))
-        row = {"run": int(r["run"]), "seed": int(r["seed"]), "status": r["status"],
-               "success": r["success"] == "1", "reason": r["reason"]}
+        row = {"status": r["status"], "success": r["success"] == "1",
+               "crashed": r["crashed"] == "1", "reason": r["reason"]}
+        for f in INT_FIELDS:
+            row[f] = int(r[f])
         for f in FLOAT_FIELDS:
             row[f] = float(r[f]) if r[f] != "" else None
         rows.append(row)
@@ -496,7 +513,8 @@ def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=Non
         m = sc.mission
         summary = summarize(rows, sc.name, root_seed, success_criterion={
             "radius_m": m.success_radius, "max_sink_rate_m_s": m.max_sink_rate,
-            "max_attitude_deg": m.max_attitude_deg})
+            "max_attitude_deg": m.max_attitude_deg,
+            "max_deck_inclination_deg": m.max_deck_inclination_deg})
         summary["scenario_sha256"] = digest
         n_new = len(missing)
         summary["runs_per_s"] = n_new / elapsed if n_new and elapsed > 0 else None

@@ -127,11 +127,16 @@ def helicopter_rhs(t, x, u, w, p, out):
     u = [T_m, T_t, a_s, b_s, Pi_1 (3)]; w = [d_f (3, inertial, N), d_tau (3, body, N m)].
     With ``p.ideal_outer_loop`` the designed acceleration Pi_1 = u[4:7] replaces the
     thrust term (T_m/m) R_t1 e3, keeping the model error R_t1 f_Delta / m.
+    The rotor torques of Eq. (3) are about the nominal centre of gravity; with the truth
+    record's CG offset r = (cg_x, cg_y, cg_z) (body) the torque about the true CG is
+    tau - r x f (zero offset: Eq. (3) exactly).
     """
     eta = (x[6], x[7], x[8])
     R1 = R_t(eta)
-    f, tau = rotor_wrench(u, p)
-    if p.ideal_outer_loop > 0.5:
+    f, tau0 = rotor_wrench(u, p)
+    rf = cross((p.cg_x, p.cg_y, p.cg_z), f)
+    tau = (tau0[0] - rf[0], tau0[1] - rf[1], tau0[2] - rf[2])
+    if p.ideal_outer_loop:
         fD = f_Delta(u)
         Rf = matvec(R1, fD)
         a = (Rf[0] / p.m + u[4], Rf[1] / p.m + u[5], Rf[2] / p.m + u[6])

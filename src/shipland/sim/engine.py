@@ -33,7 +33,8 @@ from shipland.models.relative import relative_state
 from shipland.models.rotations import R_r, R_t, matvec
 from shipland.models.ship import ship_accelerations, ship_rhs
 from shipland.core.layout import (
-    INFO_DISTANCE, L_PHASE, L_REL, L_T, L_TRUE_D, L_U, L_W, L_X, L_DIAG, MISSION_APPROACH, N_X,
+    INFO_DISTANCE, L_PHASE, L_REL, L_T, L_TRUE_D, L_U, L_W, L_X, L_DIAG, MISSION_APPROACH, N_BODY, N_X,
+    S_ATTEMPTS, S_PEAK_TILT, S_T_HOVER, S_TD_DECK_PHI, S_TD_DECK_VZ, S_WAVE_OFFS, STATUS_WAVED_OFF, X_ACT,
     N_Y, PHASE_APPROACH, S_INFO, S_PEAK_TAU_X, S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END,
     S_T_SWITCH, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X, S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED,
     STATUS_LEFT_ENVELOPE, STATUS_RUNNING, STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL,
@@ -42,13 +43,34 @@ from shipland.core.layout import (
 
 @numba.njit(**INLINE)
 def plant_rhs(t, x, u, w, p, out):
-    """Truth plant: helicopter (Eq. 3) and ship (Eqs. 5, 6); x (24), u (7), w (6).
+    """Truth plant: helicopter (Eq. 3), ship (Eqs. 5, 6) and actuators; x (28), u (7), w (6).
 
-    u = [T_m, T_t, a_s, b_s, Pi_1 (3)]: the last three are the designed translational
-    acceleration, used only in the ideal-outer-loop mode.
+    u = [T_m, T_t, a_s, b_s, Pi_1 (3)]: the held commands; the last three are the designed
+    translational acceleration, used only in the ideal-outer-loop mode. The rotors see
+    :func:`rotor_inputs` (the actuator outputs x[24:28] when the actuator model is on)
+    scaled by the run's thrust efficiencies.
     """
-    helicopter_rhs(t, x, u, w, p, out)  # reads x[0:12], writes out[0:12]
+    ur = rotor_inputs(x, u, p)
+    helicopter_rhs(t, x, ur, w, p, out)  # reads x[0:12], writes out[0:12]
     ship_rhs(t, x, p, out, 12)
+    if p.act_on:  # first-order lag of the (saturated) command, rate-limited
+        for i in range(4):
+            c = min(max(u[i], p.act_lo[i]), p.act_hi[i]) if p.act_sat else u[i]
+            out[X_ACT + i] = min(max((c - x[X_ACT + i]) / p.act_tau[i], -p.act_rate[i]),
+                                 p.act_rate[i])
+    else:
+        for i in range(4):
+            out[X_ACT + i] = 0.0
+
+
+@numba.njit(**INLINE)
+def rotor_inputs(x, u, p):
+    """What the rotors see: [T_m, T_t, a_s, b_s, Pi_1 (3)] with the actuator outputs in
+    place of the commands (actuator model on) and the thrusts times the efficiencies."""
+    if p.act_on:
+        return (p.eff_m * x[X_ACT], p.eff_t * x[X_ACT + 1], x[X_ACT + 2], x[X_ACT + 3],
+                u[4], u[5], u[6])
+    return p.eff_m * u[0], p.eff_t * u[1], u[2], u[3], u[4], u[5], u[6]
 
 
 def specialise(pyfunc, **bind):
@@ -186,8 +208,10 @@ def apply_faults(t, u, p):
 @numba.njit(**KERNEL)
 def true_lumped_disturbances(x, u, w, p, out):
     """The disturbances the observers estimate: d_1 = (R_t1 f_Delta + d_f)/m and
-    d_2 = R_r1 I^-1 (tau_Delta + d_tau) (Eqs. 4, 8, 9)."""
+    d_2 = R_r1 I^-1 (tau_Delta + d_tau) (Eqs. 4, 8, 9), of the rotor inputs the rotors see
+    (without the model errors of the CG offset, efficiencies and actuator lag)."""
     eta = (x[6], x[7], x[8])
+    u = rotor_inputs(x, u, p)  # what the rotors see
     a = matvec(R_t(eta), f_Delta(u))
     tD = tau_Delta(u, p)
     d2 = matvec(R_r(eta), ((tD[0] + w[3]) / p.I_x, (tD[1] + w[4]) / p.I_y, (tD[2] + w[5]) / p.I_z))
@@ -200,19 +224,22 @@ def true_lumped_disturbances(x, u, w, p, out):
 
 @numba.njit(**INLINE)
 def measure(t, x, p, noise, k_ctrl, y):
-    """Measurement y = [x (24), ship body accelerations (6), relative state (12)], with
-    optional sensor noise on the helicopter position, velocity and attitude (one noise
-    row per control sample), so the relative measurement carries the noise too."""
-    for i in range(N_X):
+    """Measurement y = [x[:24], ship body accelerations (6), relative state (12)], with the
+    run's sensor bias on the helicopter position, velocity and attitude, and optional sensor
+    noise on those and the body rates (one noise row per control sample), so the relative
+    measurement carries them too."""
+    for i in range(N_BODY):
         y[i] = x[i]
+    for i in range(9):
+        y[i] += p.bias[i]
     if noise.shape[0] > 0:
         k = min(k_ctrl, noise.shape[0] - 1)
-        for i in range(9):
+        for i in range(12):
             y[i] += noise[k, i]
     acc = ship_accelerations(t, x, p, 12)
     for i in range(6):
         y[Y_ACC + i] = acc[i]
-    relative_state(y, y, Y_REL)  # reads y[:N_X], writes y[Y_REL:Y_REL + 12]
+    relative_state(y, y, Y_REL)  # reads y[:N_BODY], writes y[Y_REL:Y_REL + 12]
 
 
 @numba.njit(**INLINE)
@@ -304,6 +331,9 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
             summary[S_TD_VZ] = rel[5]
             for i in range(3):
                 summary[S_TD_PHI + i] = rel[6 + i]
+            summary[S_TD_DECK_PHI] = x[15]
+            summary[S_TD_DECK_PHI + 1] = x[16]
+            summary[S_TD_DECK_VZ] = x[5] - rel[5]  # the deck's inertial heave velocity
             return STATUS_TOUCHDOWN, -1, k, n_log, t
         if k == n_steps:
             return STATUS_RUNNING, -1, k + 1, n_log, t
@@ -353,6 +383,7 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
     summary[S_STATUS] = STATUS_RUNNING
     summary[S_PEAK_TM] = 0.0
     summary[S_SAT_TIME] = 0.0
+    summary[S_PEAK_TILT] = 0.0
     for j in range(3):
         summary[S_PEAK_TAU_X + j] = 0.0
     T_s = h * ctrl_every
@@ -369,6 +400,11 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
             u[i] = out.u[i]
         for i in range(3):
             u[4 + i] = out.Pi_1[i] if out.phase == PHASE_APPROACH else 0.0
+        if k == 0:  # the actuators start at rest at the first command
+            for i in range(4):
+                x[X_ACT + i] = (min(max(u[i], pt.act_lo[i]), pt.act_hi[i]) if pt.act_sat
+                                else u[i])
+        summary[S_PEAK_TILT] = max(summary[S_PEAK_TILT], abs(x[6]), abs(x[7]))
         if out.phase != PHASE_APPROACH and np.isnan(summary[S_T_SWITCH]):
             summary[S_T_SWITCH] = t
         if out.saturated:
@@ -384,8 +420,14 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
             summary[S_INFO] = info
             break
     if status == STATUS_RUNNING:
-        status = STATUS_COMPLETED if pt.mission == MISSION_APPROACH else STATUS_TIMEOUT
+        if pt.mission == MISSION_APPROACH:
+            status = STATUS_COMPLETED
+        else:  # safe in the air: waved off if the mission aborted a descent, else timed out
+            status = STATUS_WAVED_OFF if out.wave_offs > 0 else STATUS_TIMEOUT
         t_end = t0 + n_steps * h
+    summary[S_ATTEMPTS] = out.attempts
+    summary[S_WAVE_OFFS] = out.wave_offs
+    summary[S_T_HOVER] = out.t_hover
     summary[S_STATUS] = status
     summary[S_T_END] = t_end
     return n_log
@@ -406,6 +448,9 @@ def reset_control_out(out):
     out.phase = PHASE_APPROACH
     out.touchdown_armed = True
     out.saturated = False
+    out.attempts = 0
+    out.wave_offs = 0
+    out.t_hover = 0.0
 
 
 N_WORK = 13  # rows of the per-run scratch array of _run_one

@@ -23,9 +23,16 @@ STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = 
 #: (dispersion key, truth fields each multiplied by its own factor 1 + U(-1, 1) pct/100),
 #: in the order they are drawn
 TRUTH_DRAWS = (("mass_pct", ("m",)), ("inertia_pct", ("I_x", "I_y", "I_z")),
-               ("rotor_pct", ("C_m", "D_m", "C_t", "D_t", "M_a", "L_b")))
-DRAW_NAMES = tuple(f"{'mass' if name == 'm' else name}_factor"
-                   for _, names in TRUTH_DRAWS for name in names)
+               ("rotor_pct", ("C_m", "D_m", "C_t", "D_t", "M_a", "L_b")),
+               ("main_efficiency_pct", ("eff_m",)), ("tail_efficiency_pct", ("eff_t",)))
+#: additive draws after the factors: CG offset [m] (uniform +/- dispersion.cg_offset per
+#: axis) and sensor bias of [xi_1 (m), V_1 (m/s), eta_1 (rad)] (normal, noise.*_bias_std)
+OFFSET_NAMES = ("cg_x_m", "cg_y_m", "cg_z_m")
+BIAS_NAMES = tuple(f"bias_{q}_{a}" for q, axes in (("xi", "xyz"), ("V", "xyz"),
+                                                    ("eta", ("phi", "theta", "psi"))) for a in axes)
+_FACTOR_NAME = {"m": "mass_factor", "eff_m": "T_m_efficiency", "eff_t": "T_t_efficiency"}
+DRAW_NAMES = (tuple(_FACTOR_NAME.get(n, f"{n}_factor") for _, names in TRUTH_DRAWS for n in names)
+              + OFFSET_NAMES + BIAS_NAMES)
 
 
 def run_seed(root_seed, run):
@@ -59,6 +66,13 @@ def realize(sc, run, root_seed=None, base=None):
         for name, f in zip(names, factors):
             pt[name] *= f
             draws.append(f)
+    cg = g.uniform(-1.0, 1.0, 3) * np.array(d.cg_offset)
+    pt["cg_x"], pt["cg_y"], pt["cg_z"] = cg
+    nz = sc.noise
+    bias = g.normal(0.0, 1.0, 9) * np.repeat([nz.position_bias_std, nz.velocity_bias_std,
+                                              nz.attitude_bias_std], 3)
+    pt["bias"] = bias
+    draws += list(cg) + list(bias)
     tu = sc.turbulence
     if tu.enabled and any(tu.sigma):
         scale = np.array([tu.translational_scale] * 3 + [tu.rotational_scale] * 3)
@@ -67,11 +81,13 @@ def realize(sc, run, root_seed=None, base=None):
                                       tu.normalization)
     else:
         turb = np.zeros((0, 6))
-    nz = sc.noise
-    if nz.position_std > 0 or nz.velocity_std > 0 or nz.attitude_std > 0:
+    if nz.position_std > 0 or nz.velocity_std > 0 or nz.attitude_std > 0 or nz.rate_std > 0:
         n = int(round(sc.sim.duration * sc.sim.control_rate_hz)) + 2
         std = np.repeat([nz.position_std, nz.velocity_std, nz.attitude_std], 3)
-        noise = streams[STREAM_NOISE].standard_normal((n, 9)) * std
-    else:
-        noise = np.zeros((0, 9))
+        gn = streams[STREAM_NOISE]
+        noise = np.zeros((n, 12))
+        noise[:, :9] = gn.standard_normal((n, 9)) * std
+        noise[:, 9:] = gn.standard_normal((n, 3)) * nz.rate_std  # drawn after: the first 9 keep
+    else:                                                          # their values
+        noise = np.zeros((0, 12))
     return pt, x0, turb, noise, np.array(draws, dtype=float)

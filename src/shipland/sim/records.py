@@ -45,6 +45,13 @@ _TRUTH = (
                          "fault_torque_add_3", "fault_omega")]
     + [("delay_steps", I8), ("mission", I8), ("ideal_outer_loop", B1)]
     + [(n, F8) for n in ("z_td", "max_tilt", "max_distance")]
+    # model error the controller does not know: CG offset (body, m), thrust efficiencies
+    + [(n, F8) for n in ("cg_x", "cg_y", "cg_z", "eff_m", "eff_t")]
+    # actuator dynamics: first-order lag, rate limit, saturation per rotor input
+    + [("act_on", B1), ("act_sat", B1)]
+    + [(f"act_{q}", F8, (4,)) for q in ("tau", "rate", "lo", "hi")]
+    # per-run sensor bias of [xi_1, V_1, eta_1] (9)
+    + [("bias", F8, (9,))]
 )
 _NOMINAL = (
     [(n, F8) for n in HELI_FIELDS]
@@ -62,6 +69,14 @@ _NOMINAL = (
     + [(n, F8) for n in ("ft_gamma", "ft_rho", "asmc_phi", "asmc_gamma_k", "asmc_k0",
                          "t_switch", "hover_pos_tol", "hover_vel_tol", "hover_att_tol")]
     + [(f"u_open_{i}", F8) for i in range(4)]
+    # descent law and mission logic (wave-off, hover fallback)
+    + [("descent", I8), ("hover_fallback", I8), ("wave_off", B1), ("max_attempts", I8),
+       ("trk_align_yaw", B1)]
+    + [(n, F8) for n in ("trk_sink_rate", "trk_td_sink_rate", "trk_slow_height", "trk_sink_accel",
+                         "trk_below_deck", "trk_climb_rate", "trk_alpha_s", "trk_alpha_r",
+                         "trk_beta_s", "trk_beta_r", "hover_timeout", "hover_relax",
+                         "decision_height", "abort_radius", "abort_sink_rate", "abort_tilt",
+                         "abort_attitude", "trk_align_height", "max_deck_inclination")]
 )
 TRUTH_DTYPE = np.dtype(_TRUTH)
 NOMINAL_DTYPE = np.dtype(_NOMINAL)
@@ -115,6 +130,13 @@ def pack_truth(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
     r["z_td"] = sc.mission.z_touchdown
     r["max_tilt"] = math.radians(sc.envelope.max_tilt_deg)
     r["max_distance"] = sc.envelope.max_distance
+    r["eff_m"] = r["eff_t"] = 1.0  # the draws of sim.realize multiply them
+    a = sc.actuator
+    r["act_on"], r["act_sat"] = a.enabled, a.saturate
+    lim = sc.control.limits
+    lo = (lim.T_m_min, -lim.T_t_max, -math.radians(lim.flap_max_deg), -math.radians(lim.flap_max_deg))
+    r["act_tau"], r["act_rate"] = a.time_constant, a.rate_limit
+    r["act_lo"], r["act_hi"] = lo, (lim.T_m_max,) + tuple(-v for v in lo[1:])
     return r
 
 
@@ -166,6 +188,21 @@ def pack_nominal(sc):
     r["t_switch"] = mi.t_switch
     r["hover_pos_tol"], r["hover_vel_tol"] = mi.hover_position_tol, mi.hover_velocity_tol
     r["hover_att_tol"] = mi.hover_attitude_tol
+    r["descent"] = L.DESCENTS[c.descent]
+    tr = c.tracking
+    r["trk_sink_rate"], r["trk_td_sink_rate"] = tr.sink_rate, tr.touchdown_sink_rate
+    r["trk_slow_height"], r["trk_sink_accel"] = tr.slow_height, tr.sink_accel
+    r["trk_below_deck"], r["trk_climb_rate"] = tr.below_deck, tr.climb_rate
+    r["trk_alpha_s"], r["trk_alpha_r"] = tr.alpha
+    r["trk_beta_s"], r["trk_beta_r"] = tr.beta
+    r["trk_align_height"], r["trk_align_yaw"] = tr.align_height, tr.align_yaw
+    r["max_deck_inclination"] = math.radians(mi.max_deck_inclination_deg)
+    r["hover_timeout"], r["hover_relax"] = mi.hover_timeout_s, mi.hover_relax_factor
+    r["hover_fallback"] = L.FALLBACKS[mi.hover_fallback]
+    r["wave_off"], r["max_attempts"] = mi.wave_off, mi.max_attempts
+    r["decision_height"], r["abort_radius"] = mi.decision_height, mi.abort_radius
+    r["abort_sink_rate"] = mi.abort_sink_rate
+    r["abort_tilt"], r["abort_attitude"] = math.radians(mi.abort_tilt_deg), math.radians(mi.abort_attitude_deg)
     u_open = np.array(c.open_loop_u, dtype=float)
     if c.law == "open-loop" and not np.any(u_open):
         u_open = hover_trim(r)[0]  # the trim of the nominal model: what the controller knows

@@ -10,6 +10,17 @@ from shipland.sim.realize import DRAW_NAMES
 INFO_TEXT = {L.INFO_DISTANCE: "relative distance beyond envelope.max_distance"}
 
 
+def touchdown_safe(td, mission):
+    """The landing safety criteria (STANAG 4154 style, ``[mission]``) of a touchdown record:
+    radius <= success_radius, |relative sink rate| <= max_sink_rate, every |relative
+    attitude| <= max_attitude_deg, deck roll and pitch <= max_deck_inclination_deg."""
+    return bool(td["radius"] <= mission.success_radius and abs(td["vz"]) <= mission.max_sink_rate
+                and max(abs(td["phi"]), abs(td["theta"]), abs(td["psi"]))
+                <= np.radians(mission.max_attitude_deg)
+                and max(abs(td["deck_phi"]), abs(td["deck_theta"]))
+                <= np.radians(mission.max_deck_inclination_deg))
+
+
 @dataclass(frozen=True)
 class SimResult:
     """Results of a batch of runs (a single run is a batch of one).
@@ -61,17 +72,20 @@ class SimResult:
         x, y = float(s[L.S_TD_X]), float(s[L.S_TD_Y])
         return {"time_s": float(s[L.S_TD_T]), "x": x, "y": y, "radius": float(np.hypot(x, y)),
                 "vz": float(s[L.S_TD_VZ]), "phi": float(s[L.S_TD_PHI]),
-                "theta": float(s[L.S_TD_THETA]), "psi": float(s[L.S_TD_PSI])}
+                "theta": float(s[L.S_TD_THETA]), "psi": float(s[L.S_TD_PSI]),
+                "deck_phi": float(s[L.S_TD_DECK_PHI]), "deck_theta": float(s[L.S_TD_DECK_THETA]),
+                "deck_vz": float(s[L.S_TD_DECK_VZ])}
 
     def success(self, i=0):
-        """Touchdown within the success radius, sink rate and attitude limits."""
+        """A safe landing: touchdown within the limits of ``[mission]`` (radius, relative sink
+        rate, relative attitude, deck inclination)."""
         td = self.touchdown(i)
-        if td is None:
-            return False
-        m = self.scenario.mission
-        return bool(td["radius"] <= m.success_radius and abs(td["vz"]) <= m.max_sink_rate
-                    and max(abs(td["phi"]), abs(td["theta"]), abs(td["psi"]))
-                    <= np.radians(m.max_attitude_deg))
+        return td is not None and touchdown_safe(td, self.scenario.mission)
+
+    def crashed(self, i=0):
+        """Diverged, left the envelope, or touched down outside the limits."""
+        s = self.status(i)
+        return s in ("diverged", "left_envelope") or (s == "touchdown" and not self.success(i))
 
     def truth_draws(self, i=0):
         """Run i's uncertainty draws, {name: value} (``sim.realize.DRAW_NAMES``)."""

@@ -59,7 +59,7 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     # run 0 here: its input lengths (every run of a scenario has the same) size the arrays,
     # and a bad input raises before any worker starts
     first = (realize(sc, runs[0], root_seed, base) if N else
-             (base, None, np.zeros((0, 6)), np.zeros((0, 9)), np.ones(len(DRAW_NAMES))))
+             (base, None, np.zeros((0, 6)), np.zeros((0, 12)), np.ones(len(DRAW_NAMES))))
     PT = new_record(TRUTH_DTYPE, N)
     X0 = np.zeros((N, L.N_X))
     turb = np.zeros((N,) + first[2].shape)
