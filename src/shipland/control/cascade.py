@@ -62,7 +62,8 @@ C_GAVE_UP = 43       # 1 once the mission stopped trying to land (stays in hover
 C_HOVER_SEEN = 44    # 1 once the position error came within the hover tolerance
 C_RPC_RESTART = 45   # 1: RPC's filter and observer rates restart from the measurement
 C_Z0 = 46            # relative height at the start of the tracking descent
-N_C_BUILTIN = 47
+C_DWELL = 47         # how long the hover criterion has held without a break [s]
+N_C_BUILTIN = 48
 
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE, GROUP_TRACK = 0, 1, 2, 3, 4
 
@@ -233,7 +234,8 @@ def rpc_step(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w):
     on the deck-relative reference r(t) (3-tuples r, r_dot, r_ddot; the paper's approach:
     r = xi_d constant) with the position gains of ``pos_group``, the yaw command ``psi_d``
     (the paper: psi_1d) and the weight ``att_w`` in [0, 1] with which the roll and pitch
-    commands of Eq. (20) are replaced by the measured deck roll and pitch (the paper: 0).
+    commands of Eq. (20) are brought within a margin of the measured deck roll and pitch
+    (the paper: 0, Eq. (20) unchanged).
 
     The error is e = xi - r, its rate v = V - r_dot, so Eq. (8) reads
     e_ddot = F1 - r_ddot + Pi1 + d1: the reference acceleration is a known term of F1.
@@ -277,9 +279,14 @@ def rpc_step(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w):
     eta_d = (np.arcsin(clamp((Pi1[0] * sp - Pi1[1] * cp) / nP, -1.0, 1.0)),  # Eq. (20)
              np.arctan((Pi1[0] * cp + Pi1[1] * sp) / Pi1[2]),  # Eq. (20)
              psi_d)
-    if att_w > 0.0:  # tracking descent near the deck: roll and pitch blend into the deck's
-        eta_d = ((1.0 - att_w) * eta_d[0] + att_w * y[15],
-                 (1.0 - att_w) * eta_d[1] + att_w * y[16], psi_d)
+    if att_w > 0.0:  # tracking descent near the deck: roll and pitch within a margin of
+        # the deck's, the margin shrinking from 90 deg to align_margin as att_w goes 0 -> 1;
+        # the thrust then keeps the vertical demand Pi_13 under the commanded tilt
+        mg = (1.0 - att_w) * 0.5 * np.pi + att_w * p.trk_align_margin
+        eta_d = (y[15] + clamp(eta_d[0] - y[15], -mg, mg),
+                 y[16] + clamp(eta_d[1] - y[16], -mg, mg), psi_d)
+        c1 = cos3(eta_d[0], eta_d[1], 0.0)
+        T_m = p.m * Pi1[2] / (c1[0] * c1[1])
     # command filter, Eq. (10); its pre-step output is the reference of this sample
     if init:
         X1_k = eta_d  # X1(0) = eta_1d(0)
@@ -428,11 +435,17 @@ def descent_reference(c, p):
 @numba.njit(**FAST)
 def descent_attitude(c, y, p):
     """The tracking descent's attitude commands: yaw from psi_1d to the deck's yaw as the
-    reference sinks from its start height to align_height, then the roll/pitch weight from
-    0 to 1 as it sinks from align_height to the deck. Returns (psi_d, att_w)."""
+    reference sinks from its start height to align_height, then the roll/pitch alignment
+    weight from 0 to 1 as the helicopter sinks from align_height to a quarter of it
+    (``rpc_step``). Returns
+    (psi_d, att_w)."""
     z, z0, za = c[C_ZREF], c[C_Z0], p.trk_align_height
     w_yaw = min(1.0, max(0.0, (z0 - z) / max(z0 - za, 1e-9))) if p.trk_align_yaw else 0.0
-    return (1.0 - w_yaw) * p.psi_1d + w_yaw * y[17], min(1.0, max(0.0, (za - z) / za))
+    # roll/pitch: by the measured height (the helicopter lags its reference), fully aligned
+    # from a quarter of align_height down
+    zm = y[Y_REL + 2]
+    return ((1.0 - w_yaw) * p.psi_1d + w_yaw * y[17],
+            min(1.0, max(0.0, (za - zm) / (0.75 * za))))
 
 
 @numba.njit(**FAST)
@@ -450,10 +463,10 @@ def climb_reference(c, p):
 
 
 @numba.njit(**FAST)
-def descent_unsafe(y, c, p):
+def descent_unsafe(y, out, p):
     """Safety monitor of a descent above the decision height, from the measurement: True
     when the predicted touchdown would break a limit: radius (horizontal position +
-    velocity x time to go), relative sink rate, tilt, attitude tracking (|eta_1 - command|
+    velocity x time to go, at most abort_horizon), relative sink rate, tilt, attitude tracking (|eta_1 - command|
     in roll or pitch), or the deck's roll or pitch at touchdown (angle + rate x time to go)
     beyond max_deck_inclination."""
     r = Y_REL
@@ -461,9 +474,9 @@ def descent_unsafe(y, c, p):
     if z <= p.decision_height:
         return False
     sink = max(-vz, p.trk_td_sink_rate)
-    tgo = min(z / sink, 3.0)
+    tgo = min(z / sink, p.abort_horizon)  # beyond it the position loop corrects the drift
     px, py = y[r] + y[r + 3] * tgo - p.x_d, y[r + 1] + y[r + 4] * tgo - p.y_d
-    track = max(abs(y[6] - c[C_REF]), abs(y[7] - c[C_REF + 1]))
+    track = max(abs(y[6] - out.eta_1d[0]), abs(y[7] - out.eta_1d[1]))  # the active law's reference
     deck_rate = matvec(R_r(vec3(y, 15)), vec3(y, 21))
     deck = max(abs(y[15] + deck_rate[0] * tgo), abs(y[16] + deck_rate[1] * tgo))
     return (np.sqrt(px * px + py * py) > p.abort_radius or -vz > p.abort_sink_rate
@@ -476,6 +489,7 @@ def _start_descent(t, c, y, p, out):
     """Approach -> descent: the descent law takes over continuously."""
     out.phase = PHASE_DESCENT
     out.attempts += 1
+    c[C_DWELL] = 0.0
     if p.descent == DESCENT_TRACKING:  # the sinking reference starts where the helicopter is
         c[C_ZREF] = y[Y_REL + 2]
         c[C_Z0] = y[Y_REL + 2]
@@ -533,10 +547,14 @@ def builtin_control(t, c, y, p, user, out):
                 c[C_GAVE_UP] = 1.0
                 out.wave_offs += 1
         f = p.hover_relax if c[C_RELAXED] != 0.0 else 1.0
-        go = hover_reached(y, c, p, f) if p.switch_mode == SWITCH_HOVER else t >= p.t_switch
+        if p.switch_mode == SWITCH_HOVER:  # the criterion must hold for hover_dwell without a break
+            c[C_DWELL] = c[C_DWELL] + p.T_s if hover_reached(y, c, p, f) else 0.0
+            go = c[C_DWELL] >= p.hover_dwell
+        else:
+            go = t >= p.t_switch
         if go and c[C_GAVE_UP] == 0.0:
             _start_descent(t, c, y, p, out)
-    elif out.phase == PHASE_DESCENT and p.wave_off and descent_unsafe(y, c, p):
+    elif out.phase == PHASE_DESCENT and p.wave_off and descent_unsafe(y, out, p):
         _wave_off(t, c, y, p, out)
     elif out.phase == PHASE_WAVE_OFF and c[C_ZREF] >= p.z_d:
         out.phase = PHASE_APPROACH  # back at the hover height: hover, then retry

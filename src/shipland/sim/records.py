@@ -76,7 +76,7 @@ _NOMINAL = (
                          "trk_below_deck", "trk_climb_rate", "trk_alpha_s", "trk_alpha_r",
                          "trk_beta_s", "trk_beta_r", "hover_timeout", "hover_relax",
                          "decision_height", "abort_radius", "abort_sink_rate", "abort_tilt",
-                         "abort_attitude", "trk_align_height", "max_deck_inclination")]
+                         "abort_attitude", "trk_align_height", "max_deck_inclination", "abort_horizon", "hover_dwell", "trk_align_margin")]
 )
 TRUTH_DTYPE = np.dtype(_TRUTH)
 NOMINAL_DTYPE = np.dtype(_NOMINAL)
@@ -196,7 +196,10 @@ def pack_nominal(sc):
     r["trk_alpha_s"], r["trk_alpha_r"] = tr.alpha
     r["trk_beta_s"], r["trk_beta_r"] = tr.beta
     r["trk_align_height"], r["trk_align_yaw"] = tr.align_height, tr.align_yaw
+    r["trk_align_margin"] = math.radians(tr.align_margin_deg)
     r["max_deck_inclination"] = math.radians(mi.max_deck_inclination_deg)
+    r["abort_horizon"] = mi.abort_horizon_s
+    r["hover_dwell"] = mi.hover_dwell_s
     r["hover_timeout"], r["hover_relax"] = mi.hover_timeout_s, mi.hover_relax_factor
     r["hover_fallback"] = L.FALLBACKS[mi.hover_fallback]
     r["wave_off"], r["max_attempts"] = mi.wave_off, mi.max_attempts
