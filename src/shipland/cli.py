@@ -288,6 +288,52 @@ def montecarlo(
 
 
 @app.command()
+def sweep(
+    scenario: ScenarioArg,
+    grid: Annotated[Optional[list[str]], typer.Option(
+        "--grid", "-g", metavar="KEY=V1,V2,...",
+        help="A scenario field and its values (TOML, comma-separated), repeatable: one "
+             "Monte-Carlo study per cell of the grid, e.g. --grid turbulence.translational_scale=0.5,1 "
+             "--grid dispersion.mass_pct=0,10,20.")] = None,
+    runs: Annotated[int, typer.Option("--runs", "-n", metavar="N", min=1,
+                                      help="Runs per cell (the same run indices in every cell).")] = 100,
+    seed: Annotated[Optional[int], typer.Option(
+        "--seed", metavar="S", help="Root seed (default: the scenario's sim.seed).")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Sweep directory (sweep.json, cells/, sweep.csv, sweep.png/pdf); rerunning resumes. "
+             "Default: runs/<scenario name>-sweep-seed<S>-n<N>.")] = None,
+    scheduler: Annotated[Optional[str], typer.Option(
+        "--scheduler", metavar="SPEC", help="As for `shipland montecarlo`.")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress output.")] = False,
+    sets: SetOpt = None,
+):
+    """Sweep scenario fields: a Monte-Carlo study per grid cell, sweep.csv and a heatmap."""
+    from shipland.experiments.sweep import parse_grid, run_sweep
+
+    g = parse_grid(grid)
+    parsed, errors = parse_sets(sets)
+    if errors:
+        raise CliError(errors)
+    base = load_cli_scenario(scenario, sets, seed)
+    root_seed = base.sim.seed
+    out_dir = out if out is not None else Path("runs") / f"{base.name}-sweep-seed{root_seed}-n{runs}"
+    check_out_dir(out_dir)
+    from shipland.plotting.montecarlo import plot_sweep
+
+    overrides = parsed + [(["sim", "seed"], root_seed)]
+    rows = run_sweep(scenario, g, runs, root_seed, out_dir, base_sets=overrides,
+                     scheduler=scheduler, progress=not quiet)
+    plot_sweep(g, rows, out_dir / "sweep.png")
+    keys = [k for k, _ in g]
+    for r in rows:
+        echo("  ".join(f"{k}={r[k]!r}" for k in keys)
+             + f"  success {r['successes']}/{r['n_runs']} [{r['ci95_low']:.3f}, {r['ci95_high']:.3f}]"
+             + f"  crashed {r['crashed']}  radius p95 {_fmt(r['radius_p95'])}")
+    echo(f"wrote {out_dir}/sweep.csv, sweep.png, sweep.pdf")
+
+
+@app.command()
 def compare(
     scenario: ScenarioArg,
     controllers: Annotated[str, typer.Option(

@@ -548,8 +548,9 @@ def builtin_control(t, c, y, p, user, out):
                 out.wave_offs += 1
         f = p.hover_relax if c[C_RELAXED] != 0.0 else 1.0
         if p.switch_mode == SWITCH_HOVER:  # the criterion must hold for hover_dwell without a break
-            c[C_DWELL] = c[C_DWELL] + p.T_s if hover_reached(y, c, p, f) else 0.0
-            go = c[C_DWELL] >= p.hover_dwell
+            reached = hover_reached(y, c, p, f)
+            c[C_DWELL] = c[C_DWELL] + p.T_s if reached else 0.0
+            go = reached and c[C_DWELL] >= p.hover_dwell
         else:
             go = t >= p.t_switch
         if go and c[C_GAVE_UP] == 0.0:

@@ -76,3 +76,55 @@ def plot_study(out_dir):
     s = json.loads((d / "summary.json").read_text())
     return plot_landing_points({s["scenario"]: read_landings(d)}, d / "landing_points.png",
                                title=f"{s['scenario']}: {s['n_runs']} runs, seed {s['seed']}")
+
+
+def plot_sweep(grid, rows, path, formats=("png", "pdf")):
+    """Success rate of a sweep (``experiments.sweep``): a heatmap over the first two grid
+    keys (one panel per value of any further key) or, for one key, the rate with its Wilson
+    95 % interval against the value. Returns the first file written."""
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from shipland.plotting.style import save
+
+    keys = [k for k, _ in grid]
+    if len(keys) == 1:
+        fig = Figure(figsize=(6.0, 4.0))
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+        xs = [str(r[keys[0]]) for r in rows]
+        rate = np.array([r["success_rate"] for r in rows], dtype=float)
+        lo = np.array([r["ci95_low"] for r in rows], dtype=float)
+        hi = np.array([r["ci95_high"] for r in rows], dtype=float)
+        ax.errorbar(range(len(xs)), rate, yerr=[rate - lo, hi - rate], marker="o", capsize=4)
+        ax.set_xticks(range(len(xs)), xs)
+        ax.set_xlabel(keys[0])
+        ax.set_ylabel("success rate (Wilson 95 %)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(f"sweep over {keys[0]} ({rows[0]['n_runs']} runs per cell)")
+        return save(fig, path, formats=formats)[0]
+    k1, k2 = keys[0], keys[1]
+    v1, v2 = grid[0][1], grid[1][1]
+    rest = [dict((k, r[k]) for k in keys[2:]) for r in rows]
+    panels = [dict(p) for p in dict.fromkeys(tuple(sorted(d.items())) for d in rest)]
+    fig = Figure(figsize=(4.8 * len(panels), 4.2))
+    FigureCanvasAgg(fig)
+    for j, pan in enumerate(panels):
+        ax = fig.add_subplot(1, len(panels), j + 1)
+        z = np.full((len(v1), len(v2)), np.nan)
+        for r in rows:
+            if all(r[k] == v for k, v in pan.items()):
+                z[v1.index(r[k1]), v2.index(r[k2])] = r["success_rate"]
+        im = ax.imshow(z, vmin=0.0, vmax=1.0, cmap="RdYlGn", origin="lower", aspect="auto")
+        for a in range(len(v1)):
+            for b in range(len(v2)):
+                if np.isfinite(z[a, b]):
+                    ax.text(b, a, f"{z[a, b]:.2f}", ha="center", va="center", fontsize=8)
+        ax.set_xticks(range(len(v2)), [str(v) for v in v2])
+        ax.set_yticks(range(len(v1)), [str(v) for v in v1])
+        ax.set_xlabel(k2)
+        ax.set_ylabel(k1)
+        ax.set_title(", ".join(f"{k}={v}" for k, v in pan.items()) or "success rate")
+        fig.colorbar(im, ax=ax, label="success rate")
+    return save(fig, path, formats=formats)[0]
