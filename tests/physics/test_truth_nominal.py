@@ -5,9 +5,10 @@ import pytest
 
 from shipland.config.scenario import load_scenario
 from shipland.core import layout as L
-from shipland.sim.realize import DRAW_NAMES, realize
+from shipland.sim.realize import BIAS_NAMES, DRAW_NAMES, OFFSET_NAMES, realize
 from shipland.sim.simulate import simulate
 
+NEUTRAL = np.array([0.0 if n in OFFSET_NAMES + BIAS_NAMES else 1.0 for n in DRAW_NAMES])
 QUIET = ["ship.random_phases=false", "turbulence.enabled=false", "dispersion.initial_position_std=0",
          "dispersion.initial_velocity_std=0", "dispersion.initial_attitude_std=0",
          "sim.duration=3"]
@@ -36,7 +37,7 @@ def test_draws_are_recorded_with_each_run(dispersed):
         d = r.truth_draws(i)
         assert list(d) == list(DRAW_NAMES)
         assert d["mass_factor"] == pytest.approx(r.truth[i]["m"] / 7.4, rel=1e-15)
-        assert all(v == 1.0 for k, v in d.items() if k != "mass_factor")
+        assert all(v == n for (k, v), n in zip(d.items(), NEUTRAL) if k != "mass_factor")
     from shipland.experiments.metrics import run_summary
 
     assert run_summary(r, 2)["truth"]["mass_factor"] == r.draws[2, 0]
@@ -44,7 +45,7 @@ def test_draws_are_recorded_with_each_run(dispersed):
 
 def test_truth_factors_one_give_identical_runs():
     r = simulate(load_scenario("mc-landing", QUIET), n_runs=3)
-    assert np.all(r.draws == 1.0)
+    assert np.all(r.draws == NEUTRAL)  # factors 1, offsets and biases 0
     for i in (1, 2):
         np.testing.assert_array_equal(r.logs[0], r.logs[i])
 

@@ -26,13 +26,13 @@ def test_tracking_descent_lands_on_the_deck_target_at_the_profile_sink_rate():
 def test_a_monitor_that_always_aborts_ends_waved_off_after_max_attempts():
     r = simulate(load_scenario("landing", ["control.descent=tracking", "mission.wave_off=true",
                                            "mission.abort_radius=0.0001", "mission.max_attempts=2",
-                                           "sim.duration=40"]))
+                                           "sim.duration=30", "sim.log_rate_hz=1000"]))
     s = r.summaries[0]
     assert r.status() == "waved_off" and r.touchdown() is None and not r.crashed()
     from shipland.core import layout as L
 
     assert s[L.S_ATTEMPTS] == 2 and s[L.S_WAVE_OFFS] == 2
-    assert 2.0 in set(np.unique(r.series("phase")))  # the climb back (wave-off phase)
+    assert {1.0, 2.0} <= set(np.unique(r.series("phase")))  # descents and climbs back
     z = r.series("xi_z")
     assert z.min() > 0.15  # never below the decision height: every descent aborted above it
 

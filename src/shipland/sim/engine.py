@@ -296,6 +296,9 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
     x_n, k1, k2, k3, k4, xs = (work[1, :N_X], work[2, :N_X], work[3, :N_X], work[4, :N_X],
                                work[5, :N_X], work[6, :N_X])
     ua, rel, dtrue = work[9, :7], work[11, :12], work[12, :6]
+    if pt.act_on and k0 == 0:  # the actuators start at rest at the first command (with the
+        for i in range(4):     # actuator model off, x[24:28] stay 0: the rotors see u)
+            x[X_ACT + i] = min(max(u[i], pt.act_lo[i]), pt.act_hi[i]) if pt.act_sat else u[i]
     for k in range(k0, k0 + n):
         t = t0 + k * h
         for i in range(7):
@@ -400,10 +403,6 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
             u[i] = out.u[i]
         for i in range(3):
             u[4 + i] = out.Pi_1[i] if out.phase == PHASE_APPROACH else 0.0
-        if k == 0:  # the actuators start at rest at the first command
-            for i in range(4):
-                x[X_ACT + i] = (min(max(u[i], pt.act_lo[i]), pt.act_hi[i]) if pt.act_sat
-                                else u[i])
         summary[S_PEAK_TILT] = max(summary[S_PEAK_TILT], abs(x[6]), abs(x[7]))
         if out.phase != PHASE_APPROACH and np.isnan(summary[S_T_SWITCH]):
             summary[S_T_SWITCH] = t

@@ -45,7 +45,7 @@ def realize(sc, run, root_seed=None, base=None):
 
     ``base``: ``pack_truth(sc)`` if the caller already has it (a batch packs it once).
     ``draws``: float64 array of this run's truth draws, in the order of ``DRAW_NAMES``
-    (all 1 without uncertainty).
+    (factors 1, offsets and biases 0 without uncertainty).
     """
     root_seed = sc.sim.seed if root_seed is None else root_seed
     streams = [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(5)]
