@@ -158,7 +158,7 @@ def mc_dir(tmp_path_factory):
         status = "touchdown" if i % 10 else "timeout"
         row = {f: None for f in mc.FIELDS}
         row.update(run=i, seed=7, status=status, success=status == "touchdown" and r <= 0.45,
-                   t_end_s=20.0, reason="")
+                   t_end_s=20.0, reason="", crashed=False, attempts=1, wave_offs=0)
         if status == "touchdown":
             row.update(touchdown_time_s=18.0, x=float(x), y=float(y), radius=r, vz=-0.1,
                        phi=0.0, theta=0.0, psi=0.0)
