@@ -1,18 +1,35 @@
 """The ``shipland`` command line (typer). Thin: load a scenario, call the library, print.
 
-Adding a command: write a small function decorated with ``@app.command()`` and use the
-shared pieces below: ``SetOpt`` (the repeatable ``--set dotted.key=value`` option),
-``load_cli_scenario`` (scenario + overrides, every problem reported at once), ``CliError``
-(bad input). Exit codes are decided only in :func:`main`:
+Adding a command (``sweep``, ``tune``, ...): write a small function decorated with
+``@app.command()`` and use the shared pieces below, in this order, so that every check
+comes before any work (docs/reliability.md):
+
+1. ``load_cli_scenario`` (scenario + ``SetOpt`` overrides + ``--seed``, every problem at
+   once) and the command's own argument checks, collected into one ``CliError``;
+2. ``require_extras("plot", ...)``: the optional extras it will need (exit 2 naming the
+   extra, before any work);
+3. ``out_dir_for(out, kind, name, seed, ...)`` (``OutOpt``: the default directory
+   convention) and ``shipland.sim.io.ResultDir(out_dir, kind, identity, force)`` (the
+   output policy, ``ForceOpt``) -- or ``check_output_dir`` for a study that writes in place;
+4. ``expect_note(sc, sets)``, ``warm_kernels()`` (the one-time compile notice) and
+   ``interrupt_hint(...)`` (what Ctrl-C prints);
+5. ``with rd:`` compute, write into ``rd.work``, ``rd.publish(...)``.
+
+Dask-backed commands take ``SchedulerOpt`` and ``SchedulerTimeoutOpt`` and pass the
+timeout to ``shipland.experiments.schedulers.open_scheduler``. Exit codes are decided
+only in :func:`main`:
 
 * 0 success (a run that diverges is a result, not an error);
 * 1 internal error (one line; the traceback with ``SHIPLAND_DEBUG=1``);
-* 2 bad input (``ScenarioError``, ``CliError`` or a usage error): one ``error: ...`` line
-  per problem on stderr, nothing written.
+* 2 bad input (``ScenarioError``, ``CliError``, ``OutputError`` or a usage error): one
+  ``error: ...`` line per problem on stderr (each at most 300 characters), nothing written;
+* 130 interrupted (Ctrl-C): one ``interrupted: ...`` line saying what to do.
 """
 
 import os
 import sys
+import threading
+import time
 import traceback
 from enum import Enum
 from pathlib import Path
@@ -20,9 +37,12 @@ from typing import Annotated, Optional
 
 import typer
 
+from shipland import __version__
 from shipland.config.schema import ScenarioError
 
-EXIT_OK, EXIT_INTERNAL, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_INTERNAL, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+LINE_MAX = 300          # characters of one error line, "error: " included
+MAX_ERROR_LINES = 100   # error lines printed for one call (then a count of the rest)
 
 # typer >= 0.2x vendors click; find its exception bases through the public typer.BadParameter
 _BASES = {c.__name__: c for c in typer.BadParameter.__mro__}
@@ -35,11 +55,27 @@ class CliError(ScenarioError):
 
 app = typer.Typer(
     name="shipland",
-    help="Simulate and control the autonomous landing of a helicopter on a moving ship.",
+    help="Simulate and control the autonomous landing of a helicopter on a moving ship "
+         "(the paper: \"Fixed-time Autonomous Shipboard Landing Control of a Helicopter with "
+         "External Disturbances\"). Start with `shipland run landing`.",
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
+
+
+def _version(value: bool):
+    if value:
+        typer.echo(f"shipland {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(version: Annotated[Optional[bool], typer.Option(
+        "--version", "-V", callback=_version, is_eager=True,
+        help="Print the version and exit.")] = None):
+    """Simulate and control the autonomous landing of a helicopter on a moving ship."""
 
 # --------------------------------------------------------------------------------------
 # shared options and helpers
@@ -55,6 +91,124 @@ SetOpt = Annotated[Optional[list[str]], typer.Option(
          "field is documented in (`shipland show`, docs/scenarios.md), e.g. "
          "--set sim.duration=5 (seconds), --set helicopter.m=8.0 (kg), "
          "--set 'wind.cosine=[0.04, 0.05, 0.03]' (N, N m).")]
+
+
+OutHelp = ("Output directory (created if missing; written whole: a rerun or a kill never "
+           "leaves a mix of two results). A directory holding another result is refused "
+           "unless --force; one holding other files always. Default: {default}.")
+
+
+def out_opt(default):
+    return Annotated[Optional[str], typer.Option(
+        "--out", "-o", metavar="DIR", help=OutHelp.format(default=default))]
+
+
+ForceOpt = Annotated[bool, typer.Option(
+    "--force", help="Replace a directory that holds another shipland result (never other files).")]
+SchedulerOpt = Annotated[Optional[str], typer.Option(
+    "--scheduler", metavar="SPEC",
+    help="Where runs execute: omitted = threads in this process; 'local:K' = a dask "
+         "LocalCluster of K worker processes; 'tcp://HOST:PORT' = a running dask scheduler "
+         "(pip install 'shipland[dask]').")]
+SchedulerTimeoutOpt = Annotated[float, typer.Option(
+    "--scheduler-timeout", metavar="S",
+    help="Seconds to wait for a dask scheduler to answer before giving up (nothing is "
+         "written before it does).")]
+NoFiguresOpt = Annotated[bool, typer.Option(
+    "--no-figures", help="Write the data files only (no matplotlib needed).")]
+
+
+def out_dir_for(out, kind, name=None, seed=None, **parts):
+    """``--out`` as given (checked not to be empty), or the default directory of ``kind``
+    (``shipland.sim.io.default_out_dir``)."""
+    from shipland.sim.io import check_out_path, default_out_dir
+
+    if out is None:
+        return default_out_dir(kind, name, seed, **parts)
+    return check_out_path(out)
+
+
+def require_extras(*extras, command=None):
+    """Refuse (exit 2, one line per missing extra naming it) before any work if an optional
+    extra this command needs is not installed."""
+    from shipland.sim.extras import EXTRAS, missing
+
+    what = f"{command} needs" if command else "needs"
+    errors = []
+    for extra in extras:
+        gone = missing(extra)
+        if gone:
+            errors.append(f"{what} {' and '.join(gone)} ({EXTRAS[extra][1]}): "
+                          f"pip install 'shipland[{extra}]' (or 'shipland[all]')")
+    if errors:
+        raise CliError(errors)
+
+
+class _Spinner:
+    """The one-time compile notice on stderr: a spinner on a terminal, one line elsewhere."""
+
+    TEXT = "compiling kernels (first use, ~30-60 s)"
+
+    def __init__(self, stream=None):
+        self.stream = stream or sys.stderr
+        self.thread = self.t0 = None
+        self.done = threading.Event()
+
+    def start(self):
+        self.t0 = time.monotonic()
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        if not tty:
+            print(f"{self.TEXT} ...", file=self.stream, flush=True)
+            return
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self):
+        frames = "|/-\\"
+        k = 0
+        while not self.done.wait(0.1):
+            print(f"\r{frames[k % 4]} {self.TEXT} {time.monotonic() - self.t0:4.0f} s",
+                  end="", file=self.stream, flush=True)
+            k += 1
+
+    def stop(self):
+        if self.t0 is None:
+            return
+        self.done.set()
+        if self.thread is not None:
+            self.thread.join()
+            print("\r", end="", file=self.stream)
+        print(f"compiled kernels in {time.monotonic() - self.t0:.0f} s (cached for later runs)",
+              file=self.stream, flush=True)
+        self.t0 = None
+
+
+def warm_kernels():
+    """Before a command simulates: compile the kernels on a cold cache (a child process,
+    ``ensure_compiled``), with the notice and spinner shown once."""
+    from shipland.sim.engine import ensure_compiled
+
+    spinner = _Spinner()
+    try:
+        ensure_compiled(notify=spinner.start)
+    finally:
+        spinner.stop()
+
+
+_INTERRUPT = {"hint": "interrupted"}
+
+
+def interrupt_hint(text):
+    """What Ctrl-C prints (one line, exit code 130) from now on in this command."""
+    _INTERRUPT["hint"] = f"interrupted: {text}"
+
+
+def expect_note(sc, sets=None):
+    """The scenario's declared expected failure, once, before it runs (stderr)."""
+    if sc.expect_failure:
+        extra = " (with your --set overrides this may not apply)" if sets else ""
+        note(f"note: {sc.name} is expected to fail under its literal conditions{extra}: "
+             f"{sc.expect_failure}")
 
 
 def parse_sets(items):
@@ -94,15 +248,6 @@ def load_cli_scenario(source, sets=None, seed=None):
     return sc
 
 
-def check_out_dir(out_dir):
-    """Refuse an output directory that cannot be a directory (before anything runs)."""
-    p = Path(out_dir)
-    while not p.exists() and p != p.parent:
-        p = p.parent
-    if p.exists() and not p.is_dir():
-        raise CliError([f"--out: {str(p)!r} exists and is not a directory"])
-
-
 def echo(text=""):
     typer.echo(text)
 
@@ -132,8 +277,12 @@ def list_cmd():
 
 @app.command()
 def show(scenario: ScenarioArg, sets: SetOpt = None):
-    """Print the fully resolved scenario as TOML (every field, defaults included)."""
-    echo(load_cli_scenario(scenario, sets).to_toml().rstrip("\n"))
+    """Print the resolved scenario as TOML, with units and allowed ranges as comments.
+
+    Every field, defaults included, with its meaning, unit and allowed values; a time that
+    never comes (faults.start) reads "never". The output is a valid scenario file.
+    """
+    echo(load_cli_scenario(scenario, sets).to_annotated_toml().rstrip("\n"))
 
 
 @app.command()
@@ -149,6 +298,8 @@ def validate(
 def _fmt(v, unit="", digits=4):
     if v is None:
         return "-"
+    if isinstance(v, float) and v == float("inf"):
+        return "never"
     if isinstance(v, float):
         return f"{v:.{digits}g}{(' ' + unit) if unit else ''}"
     return f"{v}{(' ' + unit) if unit else ''}"
@@ -161,8 +312,12 @@ def summary_table(summary):
     rows = [("scenario", f"{s['scenario']}  (root seed {s['root_seed']}, run {s['seed_run']})"),
             ("status", status), ("t_end", _fmt(s["t_end_s"], "s")),
             ("t_switch", _fmt(s.get("t_switch_s"), "s"))]
+    never = False
     if "settling_time_s" in s:
-        rows.append(("settling 2 % [s]", "  ".join(f"{k} {_fmt(v)}" for k, v in s["settling_time_s"].items())))
+        st = s["settling_time_s"]
+        never = any(v == float("inf") for v in st.values())
+        rows.append(("settling 2 % [s]", "  ".join(f"{k} {_fmt(v)}{'*' if v == float('inf') else ''}"
+                                                 for k, v in st.items())))
         rows.append(("IAE [m s]", "  ".join(f"{k} {_fmt(v)}" for k, v in s["iae"].items())))
     rows.append(("peak thrust", _fmt(s["peak_thrust_N"], "N")))
     rows.append(("saturated", _fmt(s["saturated_time_s"], "s")))
@@ -176,36 +331,51 @@ def summary_table(summary):
                                   f"{_fmt(td['psi'])} rad"))
         rows.append(("success", "yes" if s.get("success") else "no"))
     width = max(len(k) for k, _ in rows)
-    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
+    text = "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
+    if never:
+        text += ("\n* never: the error did not stay within 2 % of its peak before the run ended "
+                 "(a landing ends at touchdown, when the deck still moves; not a failure)")
+    return text
 
 
 @app.command()
 def run(
     scenario: ScenarioArg,
     sets: SetOpt = None,
-    out: Annotated[Optional[Path], typer.Option(
-        "--out", "-o", metavar="DIR",
-        help="Output directory for summary.json, scenario.toml and timeseries.nc (created if "
-             "missing, files replaced atomically). Default: runs/<scenario name>.")] = None,
+    out: out_opt("runs/<scenario name>-seed<S>") = None,
     seed: Annotated[Optional[int], typer.Option(
         "--seed", metavar="S",
-        help="Root random seed (non-negative integer, dimensionless); overrides sim.seed.")] = None,
+        help="Root random seed (whole number 0 .. 2^63-1, dimensionless); overrides sim.seed.")] = None,
+    force: ForceOpt = False,
 ):
-    """Run one simulation, write its result files and print a summary."""
+    """Run one simulation, write its result directory and print a summary.
+
+    The directory holds manifest.json, scenario.toml, timeseries.nc (CF-1.10) and
+    summary.json, published together. Rerunning the same scenario and seed into it
+    replaces it with the same result; another run needs --force.
+    """
+    from shipland.sim.io import ResultDir, scenario_identity
+
     sc = load_cli_scenario(scenario, sets, seed)
-    out_dir = out if out is not None else Path("runs") / sc.name
-    check_out_dir(out_dir)
+    out_dir = out_dir_for(out, "run", sc.name, sc.sim.seed)
+    identity = scenario_identity(sc)
+    rd = ResultDir(out_dir, "run", identity=identity, force=force)  # the policy, before any work
+    expect_note(sc, sets)
+    warm_kernels()
 
     from shipland.experiments.metrics import run_summary
-    from shipland.sim.io import save_run
+    from shipland.sim.io import write_run_files
     from shipland.sim.simulate import simulate
 
-    note(f"simulating {sc.name}: {sc.sim.duration:g} s at dt = {sc.sim.dt:g} s ...")
-    result = simulate(sc)
-    summary = run_summary(result)
-    paths = save_run(result, out_dir, summary=summary)
+    interrupt_hint(f"nothing was written to {out_dir}; rerun the same command")
+    with rd:
+        note(f"simulating {sc.name}: {sc.sim.duration:g} s at dt = {sc.sim.dt:g} s ...")
+        result = simulate(sc)
+        summary = run_summary(result)
+        write_run_files(result, rd.work, summary)
+        rd.publish(**identity)
     echo(summary_table(summary))
-    echo(f"wrote {', '.join(str(p) for p in paths.values())}")
+    echo(f"wrote {out_dir}/ (manifest.json, scenario.toml, timeseries.nc, summary.json)")
 
 
 class Form(str, Enum):
@@ -241,38 +411,60 @@ def bounds(
 def montecarlo(
     scenario: ScenarioArg,
     runs: Annotated[int, typer.Option(
-        "--runs", "-n", metavar="N", help="Number of runs (run indices 0 .. N-1).")],
+        "--runs", "-n", metavar="N", help="Number of runs (run indices 0 .. N-1; N <= 1000000).")],
     seed: Annotated[Optional[int], typer.Option(
         "--seed", metavar="S",
-        help="Root random seed (non-negative integer); run i uses SeedSequence(S, spawn_key=(i,)). "
+        help="Root random seed (0 .. 2^63-1); run i uses SeedSequence(S, spawn_key=(i,)). "
              "Default: the scenario's sim.seed.")] = None,
-    out: Annotated[Optional[Path], typer.Option(
+    out: Annotated[Optional[str], typer.Option(
         "--out", "-o", metavar="DIR",
         help="Study directory (manifest.json, chunks/, landings.csv, summary.json, "
-             "landing_points.png). Rerunning into it resumes; other arguments are refused. "
-             "Default: runs/<scenario name>-mc-seed<S>-n<N>.")] = None,
-    scheduler: Annotated[Optional[str], typer.Option(
-        "--scheduler", metavar="SPEC",
-        help="Where runs execute: omitted = threads in this process; 'local:K' = a dask "
-             "LocalCluster of K worker processes; 'tcp://HOST:PORT' = a running dask scheduler.")] = None,
+             "landing_points.png). Rerunning into it resumes; other arguments are refused "
+             "unless --force. Default: runs/<scenario name>-mc-seed<S>-n<N>.")] = None,
+    scheduler: SchedulerOpt = None,
+    scheduler_timeout: SchedulerTimeoutOpt = 10.0,
     chunk: Annotated[int, typer.Option(
         "--chunk", metavar="M",
         help="Runs per chunk (unit of resume and of dask tasks); results do not depend on it.")] = 64,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    no_figures: NoFiguresOpt = False,
+    force: ForceOpt = False,
     sets: SetOpt = None,
 ):
     """Monte-Carlo landing study: N runs, resumable, byte-reproducible (docs/montecarlo.md)."""
-    sc = load_cli_scenario(scenario, sets, seed)
-    root_seed = sc.sim.seed
-    out_dir = out if out is not None else Path("runs") / f"{sc.name}-mc-seed{root_seed}-n{runs}"
-    check_out_dir(out_dir)
+    from shipland.experiments import montecarlo as mc
+    from shipland.experiments.schedulers import parse_scheduler
 
-    from shipland.experiments.montecarlo import run_montecarlo
-    from shipland.plotting.montecarlo import plot_study
+    errors = []
+    try:
+        sc = load_cli_scenario(scenario, sets, seed)
+    except ScenarioError as e:
+        errors += e.errors
+        sc = None
+    root_seed = sc.sim.seed if sc is not None else 0
+    errors += [f"--{m}" if m.split(":")[0] in ("runs", "chunk", "scheduler") else m
+               for m in mc.argument_errors(runs, root_seed, chunk, scheduler,
+                                           connect_timeout=scheduler_timeout)
+               if not m.startswith("seed:")]
+    errors = [m.replace("connect_timeout:", "--scheduler-timeout:", 1) for m in errors]
+    if errors:
+        raise CliError(errors)
+    extras = ([] if no_figures else ["plot"]) + (
+        ["dask"] if parse_scheduler(scheduler)[0] != "threads" else [])
+    require_extras(*extras, command="montecarlo")
+    out_dir = out_dir_for(out, "montecarlo", sc.name, root_seed, n=runs)
+    mc.check_study_dir(sc, runs, root_seed, out_dir, force=force)  # the policy, before any work
+    expect_note(sc, sets)
+    warm_kernels()
+    interrupt_hint(f"the finished chunks in {out_dir} are kept; rerun the same command to resume")
+    s = mc.run_montecarlo(sc, runs, root_seed, out_dir, chunk=chunk, scheduler=scheduler,
+                          progress=not quiet, connect_timeout=scheduler_timeout, force=force)
+    written = ["landings.csv", "summary.json"]
+    if not no_figures:
+        from shipland.plotting.montecarlo import plot_study
 
-    s = run_montecarlo(sc, runs, root_seed, out_dir, chunk=chunk, scheduler=scheduler,
-                       progress=not quiet)
-    plot_study(out_dir)
+        plot_study(out_dir)
+        written.append("landing_points.png")
     lo, hi = s["success_ci95"]
     rows = [("scenario", f"{s['scenario']}  (root seed {s['seed']}, {s['n_runs']} runs)"),
             ("success", f"{s['successes']}/{s['n_runs']} = {s['success_rate']:.4g} "
@@ -284,7 +476,9 @@ def montecarlo(
             ("runs/s", _fmt(s["runs_per_s"]))]
     width = max(len(k) for k, _ in rows)
     echo("\n".join(f"{k:<{width}}  {v}" for k, v in rows))
-    echo(f"wrote {out_dir}/landings.csv, summary.json, landing_points.png")
+    if sc.expect_failure and not s["successes"]:
+        echo(f"note: no successes, as {sc.name} declares (expect_failure; see the note above)")
+    echo(f"wrote {out_dir}/ ({', '.join(written)})")
 
 
 @app.command()
@@ -299,13 +493,15 @@ def compare(
         help="Initial-condition study (Figs. 10-11): initial position errors in metres along "
              "the paper's [1, 1, 0.9] direction, comma-separated, each > 0; 'none' skips it.")]
         = "5,10,20,50",
-    out: Annotated[Optional[Path], typer.Option(
-        "--out", "-o", metavar="DIR",
-        help="Output directory for table3.csv, the figures and initial_conditions.csv. "
-             "Default: runs/<scenario name>-compare.")] = None,
+    out: out_opt("runs/<scenario name>-compare-seed<S>") = None,
+    no_figures: NoFiguresOpt = False,
+    force: ForceOpt = False,
     sets: SetOpt = None,
 ):
-    """Compare the fixed-time law with the baselines (Table 3, Figs. 5, 8-11; docs/comparison.md)."""
+    """Compare the fixed-time law with the baselines (Table 3, Figs. 5, 8-11; docs/comparison.md).
+
+    Writes table3.csv, initial_conditions.csv and the figures into one directory, whole.
+    """
     from shipland.experiments import compare as cmp
 
     errors = []
@@ -328,13 +524,27 @@ def compare(
         errors += e.errors
     if errors:
         raise CliError(errors)
-    out_dir = out if out is not None else Path("runs") / f"{sc.name}-compare"
-    check_out_dir(out_dir)
-    note(f"comparing {', '.join(names)} on {sc.name} (seed {sc.sim.seed}, common random numbers) ...")
-    from shipland.plotting.compare import plot_comparison
+    if not no_figures:
+        require_extras("plot", command="compare")
+    from shipland.sim.io import ResultDir, scenario_identity
 
-    res = cmp.compare_study(sc, names, out_dir, distances)
-    written = res.written + plot_comparison(res, out_dir)
+    out_dir = out_dir_for(out, "compare", sc.name, sc.sim.seed)
+    identity = {**scenario_identity(sc), "controllers": list(names),
+                "initial_distances_m": list(distances) if distances is not None else None}
+    rd = ResultDir(out_dir, "compare", identity=identity, force=force)
+    expect_note(sc, sets)
+    warm_kernels()
+    note(f"comparing {', '.join(names)} on {sc.name} (seed {sc.sim.seed}, common random numbers) ...")
+    interrupt_hint(f"nothing was written to {out_dir}; rerun the same command")
+    with rd:
+        res = cmp.compare_study(sc, names, rd.work, distances)
+        written = list(res.written)
+        if not no_figures:
+            from shipland.plotting.compare import plot_comparison
+
+            written += plot_comparison(res, rd.work)
+        written = [out_dir / Path(p).relative_to(rd.work) for p in written]
+        rd.publish(**identity)
     echo(cmp.format_table(res.table))
     if res.initial_conditions:
         echo("")
@@ -351,41 +561,54 @@ ResultDirArg = Annotated[Path, typer.Argument(
 
 def _result_dir(path, need):
     """A result directory holding one of the files in ``need`` (CliError otherwise)."""
+    from shipland.config.schema import short
+
     p = Path(path)
     if not p.is_dir():
-        raise CliError([f"RESULT_DIR: {str(p)!r} is not a directory"])
+        raise CliError([f"RESULT_DIR: {short(str(p), 120)} is not a directory"])
     if not any((p / n).is_file() for n in need):
-        raise CliError([f"RESULT_DIR: {str(p)!r} holds no {' or '.join(need)} "
+        raise CliError([f"RESULT_DIR: {short(str(p), 120)} holds no {' or '.join(need)} "
                         f"(write one with `shipland run`"
                         + (" or `shipland montecarlo`)" if len(need) > 1 else ")")])
     return p
 
 
+def _out_file(out, option="--out"):
+    if out is None:
+        return None
+    from shipland.sim.io import check_out_file
+
+    return check_out_file(out, option)
+
+
 @app.command()
 def animate(
     result_dir: ResultDirArg,
-    out: Annotated[Optional[Path], typer.Option(
+    out: Annotated[Optional[str], typer.Option(
         "--out", "-o", metavar="GIF",
         help="Output GIF (written atomically). Default: RESULT_DIR/landing.gif.")] = None,
     fps: Annotated[int, typer.Option(
         "--fps", metavar="N", min=1, max=100, help="GIF frames per second.")] = 20,
     stride: Annotated[Optional[int], typer.Option(
-        "--stride", metavar="K", min=1,
+        "--stride", metavar="K", min=1, max=10**9,
         help="Draw every K-th logged sample. Default: real time at --fps, coarsened to at most "
              "160 frames (the frame shows the playback speed-up).")] = None,
     deck_scale: Annotated[float, typer.Option(
-        "--deck-attitude-scale", metavar="F", min=0.0,
+        "--deck-attitude-scale", metavar="F", min=0.0, max=1000.0,
         help="Factor on the drawn deck roll/pitch (1 = true motion; other values are labelled "
              "as exaggerated in every frame).")] = 1.0,
 ):
     """Animate a run as a GIF: helicopter and moving deck in 3-D, time stamp and phase."""
+    require_extras("plot", command="animate")
     d = _result_dir(result_dir, ("timeseries.nc",))
-    try:
-        from shipland.plotting.animate import animate as make_gif
-    except ImportError as e:
-        raise CliError([f"animate needs matplotlib and Pillow: pip install 'shipland[plot]' ({e})"]) from None
+    gif = _out_file(out)
+    from shipland.plotting.animate import animate as make_gif
+    from shipland.sim.io import open_timeseries
+
+    ds = open_timeseries(d)  # a corrupt or foreign file: exit 2, before drawing
     note(f"animating {d} ...")
-    path = make_gif(d, out=out, fps=fps, stride=stride, deck_attitude_scale=deck_scale)
+    path = make_gif(ds, out=gif if gif is not None else d / "landing.gif", fps=fps, stride=stride,
+                    deck_attitude_scale=deck_scale)
     echo(f"wrote {path}")
 
 
@@ -394,82 +617,107 @@ def report(
     result_dir: Annotated[Path, typer.Argument(
         metavar="RESULT_DIR", help="Run directory (`shipland run`: timeseries.nc) or Monte-Carlo "
                                    "directory (`shipland montecarlo`: landings.csv).")],
-    out: Annotated[Optional[Path], typer.Option(
+    out: Annotated[Optional[str], typer.Option(
         "--out", "-o", metavar="HTML",
         help="Output file (self-contained, works offline). Default: RESULT_DIR/report.html.")] = None,
 ):
     """Write an interactive, self-contained HTML report (plotly inline, no network needed)."""
+    require_extras("report", command="report")
     d = _result_dir(result_dir, ("timeseries.nc", "landings.csv"))
+    html = _out_file(out)
     from shipland.plotting.report import write_report
 
-    try:
-        path = write_report(d, out=out)
-    except ImportError as e:
-        raise CliError([str(e)]) from None
+    path = write_report(d, out=html)  # a corrupt input file: ResultFileError, exit 2
     echo(f"wrote {path}")
+
+
+@app.command()
+def reproduce(
+    out: out_opt("runs/reproduce (runs/reproduce-quick with --quick)") = None,
+    quick: Annotated[bool, typer.Option(
+        "--quick", help="20 instead of 100 Monte-Carlo runs per condition (under 2 minutes "
+                        "with a warm numba cache).")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    force: ForceOpt = False,
+):
+    """Regenerate every figure (4-14), Table 3 (both conventions), the bounds and claims.md.
+
+    Everything (Figs. 4-14 as PNG + PDF, table3.csv, bounds.json, claims.md and the
+    underlying run and study directories) is published into the directory at the end, whole.
+    """
+    require_extras("plot", command="reproduce")
+    from shipland.sim.io import ResultDir
+
+    out_dir = out_dir_for(out, "reproduce", quick=quick)
+    identity = {"quick": bool(quick)}
+    rd = ResultDir(out_dir, "reproduce", identity=identity, force=force)
+    warm_kernels()
+    from shipland.experiments.reproduce import reproduce as run_reproduce
+    from shipland.plotting.paper import paper_figures
+
+    interrupt_hint(f"nothing was written to {out_dir}; rerun the same command")
+    with rd:
+        rep = run_reproduce(rd.work, quick=quick, progress=not quiet)
+        paper_figures(rep)
+        rd.publish(**identity)
+    echo((out_dir / "claims.md").read_text())
+    echo(f"wrote {out_dir}")
 
 
 # --------------------------------------------------------------------------------------
 # entry point: the only place that maps outcomes to exit codes
 # --------------------------------------------------------------------------------------
 
-@app.command()
-def reproduce(
-    out: Annotated[Path, typer.Option(
-        "--out", "-o", metavar="DIR",
-        help="Output directory for Figs. 4-14 (PNG + PDF), table3.csv, bounds.json, claims.md "
-             "and the underlying run/study directories.")] = Path("reproduce"),
-    quick: Annotated[bool, typer.Option(
-        "--quick", help="20 instead of 100 Monte-Carlo runs per condition (under 2 minutes "
-                        "with a warm numba cache).")] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
-):
-    """Regenerate every figure (4-14), Table 3 (both conventions), the bounds and claims.md."""
-    check_out_dir(out)
-    from shipland.experiments.reproduce import reproduce as run_reproduce
-    from shipland.plotting.paper import paper_figures
-
-    rep = run_reproduce(out, quick=quick, progress=not quiet)
-    paper_figures(rep)
-    d = rep.out
-    echo((d / "claims.md").read_text())
-    echo(f"wrote {d}")
-
-
 def _error(line):
-    typer.echo(f"error: {line}", err=True)
+    """One ``error: ...`` line on stderr: whitespace folded, at most ``LINE_MAX`` characters."""
+    text = "error: " + " ".join(str(line).split())
+    if len(text) > LINE_MAX:
+        text = text[:LINE_MAX - 8] + "...(cut)"
+    typer.echo(text, err=True)
+
+
+def _errors(lines):
+    lines = list(lines) or ["(no message)"]
+    for line in lines[:MAX_ERROR_LINES]:
+        _error(line)
+    if len(lines) > MAX_ERROR_LINES:
+        _error(f"... and {len(lines) - MAX_ERROR_LINES} more problems (not shown)")
 
 
 def main(argv=None):
-    """Console entry point; returns the exit code (0 ok, 1 internal error, 2 bad input)."""
+    """Console entry point; returns the exit code (0 ok, 1 internal error, 2 bad input,
+    130 interrupted)."""
     command = typer.main.get_command(app)
+    _INTERRUPT["hint"] = "interrupted"
     try:
         rv = command.main(args=argv, prog_name="shipland", standalone_mode=False)
     except ScenarioError as e:
-        for line in e.errors or [str(e)]:
-            _error(line)
+        _errors(e.errors or [str(e)])
         return EXIT_USAGE
     except UsageError as e:
         if type(e).__name__ == "NoArgsIsHelpError":  # bare `shipland`: the help
             if e.format_message().strip():
                 typer.echo(e.format_message(), err=True)
         else:
-            _error(" ".join(e.format_message().split()))
+            _error(e.format_message())
         return EXIT_USAGE
     except ClickException as e:
-        _error(" ".join(e.format_message().split()))
+        _error(e.format_message())
         return e.exit_code
     except typer.Abort:
         _error("aborted")
         return EXIT_INTERNAL
     except KeyboardInterrupt:
-        _error("interrupted")
-        return 130
+        typer.echo(_INTERRUPT["hint"], err=True)
+        return EXIT_INTERRUPTED
     except Exception as e:  # noqa: BLE001 - the one place internal errors are reported
         if os.environ.get("SHIPLAND_DEBUG") == "1":
             traceback.print_exc()
         msg = " ".join(str(e).split()) or "(no message)"
-        _error(f"internal error: {type(e).__name__}: {msg} (set SHIPLAND_DEBUG=1 for the traceback)")
+        tail = " (set SHIPLAND_DEBUG=1 for the traceback)"
+        head = f"internal error: {type(e).__name__}: "
+        room = LINE_MAX - len("error: ") - len(head) - len(tail)
+        _error(head + (msg if len(msg) <= room else msg[:room - 8] + "...(cut)") + tail)
         return EXIT_INTERNAL
     return rv if isinstance(rv, int) else EXIT_OK
 

@@ -208,8 +208,21 @@ def test_refuses_mismatched_arguments(sc, reference, tmp_path, capsys):
     # a directory that is not a study is refused too
     (tmp_path / "other").mkdir()
     (tmp_path / "other" / "notes.txt").write_text("x")
-    with pytest.raises(ManifestMismatchError, match="no Monte-Carlo manifest"):
+    from shipland.sim.io import OutputError
+
+    with pytest.raises(OutputError, match="not a shipland result"):
         run_montecarlo(sc, 2, 0, tmp_path / "other", progress=False)
+    with pytest.raises(OutputError, match="not a shipland result"):  # --force never deletes them
+        run_montecarlo(sc, 2, 0, tmp_path / "other", progress=False, force=True)
+    assert [p.name for p in (tmp_path / "other").iterdir()] == ["notes.txt"]
+    # --force replaces a study with other arguments (the old one is removed first)
+    args = list(base)
+    args[args.index("--seed") + 1] = "4"
+    assert main(args + ["--force", "--no-figures"]) == 0
+    s = json.loads((d / "summary.json").read_text())
+    assert s["seed"] == 4 and s["timing"]["runs_reused"] == 0
+    assert json.loads((d / "manifest.json").read_text())["seed"] == 4
+    assert not (d / "landing_points.png").exists()  # the old study's files went with it
 
 
 @pytest.mark.parametrize("args,expect", [

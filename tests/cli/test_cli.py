@@ -56,8 +56,12 @@ def test_run_writes_result_files(capsys, tmp_path):
     with xr.open_dataset(out_dir / "timeseries.nc") as ds:
         assert ds["xi_1_z"].dims == ("run", "time")
         assert ds.sizes["run"] == 1 and ds.sizes["time"] == 51
-    assert sorted(p.name for p in out_dir.iterdir()) == ["scenario.toml", "summary.json",
-                                                         "timeseries.nc"]
+    assert sorted(p.name for p in out_dir.iterdir()) == ["manifest.json", "scenario.toml",
+                                                         "summary.json", "timeseries.nc"]
+    assert [p.name for p in out_dir.parent.iterdir()] == ["hover"]  # no lock, no staging left
+    manifest = json.loads((out_dir / "manifest.json").read_text())
+    assert manifest["format"] == "shipland-run/1" and manifest["seed"] == 3
+    assert manifest["files"] == ["scenario.toml", "summary.json", "timeseries.nc"]
 
 
 @pytest.mark.parametrize("setting,key", [

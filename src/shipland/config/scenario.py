@@ -6,15 +6,19 @@ lists what differs; ``base = "name"`` inherits another scenario first.
 """
 
 import math
+import os
+import re
+import stat
 import tomllib
 from dataclasses import dataclass
 from importlib import resources
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 import numpy as np
 
 from shipland.control.observers import observer_gain_errors
-from shipland.config.schema import ScenarioError, build, section, spec, table, to_dict, to_toml
+from shipland.config.schema import (ScenarioError, annotated_toml, build, section, short, spec,
+                                    suggest, table, to_dict, to_toml)
 from shipland.disturbances.turbulence import DEFAULT_L, DEFAULT_V_WIND
 from shipland.disturbances.wind import (PAPER_WIND_BASE_CONDITION_1, PAPER_WIND_C,
                                         PAPER_WIND_OMEGA)
@@ -22,6 +26,14 @@ from shipland.models.ship import SEA_STATES, SeaState, consistent_rates
 from shipland.core import layout as L
 
 PI8 = math.pi / 8
+#: the largest root seed: it must round-trip through netCDF (int64) and SeedSequence
+SEED_MAX = 2**63 - 1
+#: a scenario name becomes a directory name (runs/<name>-seed<S>): a safe file name
+NAME_PATTERN = r"[A-Za-z0-9][A-Za-z0-9._-]{0,63}"
+NAME_MAX = 64
+MAX_SCENARIO_BYTES = 1 << 20   # a scenario file is at most 1 MiB
+MAX_NESTING = 16               # tables and arrays nested at most this deep
+MAX_BASE_DEPTH = 16            # base = ... chains at most this long
 SS2 = SEA_STATES[2]  # Table 2, sea state 2: the defaults of a custom sea
 POS = dict(lo=0.0, lo_open=True)
 NONNEG = dict(lo=0.0)
@@ -33,7 +45,8 @@ class SimSpec:
     dt: float = spec(1e-3, "s", "RK4 integration step", lo=0.0, lo_open=True, hi=0.05)
     control_rate_hz: float = spec(1000.0, "Hz", "digital controller rate (1/dt must be a whole multiple)", **POS)
     log_rate_hz: float = spec(100.0, "Hz", "time-series log rate", **POS)
-    seed: int = spec(0, "", "root seed (numpy SeedSequence)", lo=0, integer=True)
+    seed: int = spec(0, "", "root seed (numpy SeedSequence; stored as a 64-bit integer in timeseries.nc)",
+                     lo=0, hi=SEED_MAX, integer=True)
 
 
 @dataclass(frozen=True)
@@ -237,7 +250,7 @@ class EnvelopeSpec:
 
 @dataclass(frozen=True)
 class FaultSpec:
-    start: float = spec(1e9, "s", "fault start time (Remark 10); default never", **NONNEG)
+    start: float = spec(1e9, "s", "fault start time (Remark 10); default never", never=1e9, **NONNEG)
     thrust_mult: float = spec(1.0, "", "multiplicative thrust effectiveness", **NONNEG)
     thrust_add: float = spec(0.0, "N", "additive thrust fault")
     torque_mult: float = spec(1.0, "", "multiplicative torque effectiveness", **NONNEG)
@@ -265,8 +278,12 @@ class DispersionSpec:
 
 @dataclass(frozen=True)
 class Scenario:
-    name: str = spec("custom", "", "scenario name")
+    name: str = spec("custom", "", "scenario name (names the default output directory)",
+                     pattern=NAME_PATTERN, max_len=NAME_MAX)
     description: str = spec("", "", "one-line description")
+    expect_failure: str = spec("", "", "non-empty: the scenario's literal conditions are expected "
+                               "to fail; this note (why, and where the docs explain it) is printed "
+                               "before it runs", max_len=300)
     sim: SimSpec = section(SimSpec)
     helicopter: HelicopterSpec = section(HelicopterSpec)
     ship: ShipSpec = section(ShipSpec)
@@ -282,6 +299,10 @@ class Scenario:
 
     def to_toml(self):
         return to_toml(to_dict(self)) + "\n"
+
+    def to_annotated_toml(self):
+        """The TOML with each field's unit, allowed values and meaning as comments."""
+        return annotated_toml(self) + "\n"
 
     @property
     def ctrl_every(self):
@@ -514,42 +535,185 @@ def _merge(base, over):
     return out
 
 
-def _raw(name_or_path, seen=()):
-    path = Path(name_or_path)
-    if path.suffix == ".toml" or path.exists():
-        if not path.exists():
-            raise ScenarioError([f"scenario: file {str(path)!r} not found"])
-        text = path.read_text()
-        default_name = path.stem
-    else:
-        f = scenario_dir() / f"{name_or_path}.toml"
-        if not f.is_file():
-            raise ScenarioError([f"scenario: unknown scenario {name_or_path!r} (shipped: "
-                                 f"{', '.join(list_scenarios())}; or give a path to a .toml file)"])
-        text = f.read_text()
-        default_name = str(name_or_path)
+def _fail(line):
+    raise ScenarioError([line])
+
+
+def _where(path):
+    return short(str(path), 100)
+
+
+def read_text_file(path, what="scenario", limit=MAX_SCENARIO_BYTES):
+    """The UTF-8 text of a regular file of at most ``limit`` bytes (``ScenarioError`` else).
+
+    Refuses before reading: a missing path, a directory, anything that is not a regular
+    file (a FIFO would block, /dev/zero never ends), a file over the size cap; then text
+    that is not UTF-8. A UTF-8 byte-order mark is dropped.
+    """
+    where = _where(path)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        _fail(f"{what}: file {where} not found")
+    except (OSError, ValueError) as e:   # ValueError: a NUL byte in the path
+        _fail(f"{what}: cannot read {where}: {short(getattr(e, 'strerror', None) or str(e), 80)}")
+    if stat.S_ISDIR(st.st_mode):
+        _fail(f"{what}: {where} is a directory, not a .toml file")
+    if not stat.S_ISREG(st.st_mode):
+        _fail(f"{what}: {where} is not a regular file (a FIFO, device or socket is not read)")
+    if st.st_size > limit:
+        _fail(f"{what}: {where} is {st.st_size} bytes; at most {limit} bytes are read")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)
+    except OSError as e:
+        _fail(f"{what}: cannot read {where}: {short(e.strerror or str(e), 80)}")
+    if len(data) > limit:
+        _fail(f"{what}: {where} is over {limit} bytes; at most {limit} bytes are read")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        _fail(f"{what}: {where} is not UTF-8 text (byte 0x{data[e.start]:02x} at offset "
+              f"{e.start}); save it as UTF-8")
+    return text[1:] if text.startswith("\ufeff") else text
+
+
+def _depth(obj):
+    """Nesting depth of tables and arrays (iterative: no recursion on hostile input)."""
+    deepest, stack = 0, [(obj, 0)]
+    while stack:
+        o, d = stack.pop()
+        if isinstance(o, dict):
+            items = o.values()
+        elif isinstance(o, list):
+            items = o
+        else:
+            continue
+        d += 1
+        deepest = max(deepest, d)
+        if deepest > MAX_NESTING:
+            return deepest
+        stack.extend((v, d) for v in items)
+    return deepest
+
+
+def parse_toml(text, where):
+    """``tomllib.loads`` with every failure as one ``ScenarioError`` line and a nesting cap."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise ScenarioError([f"scenario: {name_or_path}: invalid TOML: {e}"]) from None
+        _fail(f"scenario: {where}: invalid TOML: {short(str(e), 160)[1:-1]}")
+    except RecursionError:
+        _fail(f"scenario: {where}: tables or arrays nested too deeply (at most {MAX_NESTING})")
+    except (ValueError, MemoryError) as e:  # e.g. an integer of more than 4300 digits
+        _fail(f"scenario: {where}: invalid TOML: {short(str(e), 120)[1:-1]}")
+    if _depth(data) > MAX_NESTING:
+        _fail(f"scenario: {where}: tables or arrays nested deeper than {MAX_NESTING} levels")
+    return data
+
+
+def _default_name(stem):
+    """A file's stem made into a valid scenario name (the name of a file without ``name``)."""
+    name = re.sub(r"[^A-Za-z0-9._-]+", "-", stem).lstrip(".-_")[:NAME_MAX].rstrip(".-")
+    return name or "custom"
+
+
+def _is_shipped(name):
+    return isinstance(name, str) and bool(re.fullmatch(NAME_PATTERN, name)) \
+        and (scenario_dir() / f"{name}.toml").is_file()
+
+
+def _unknown(name):
+    names = list_scenarios()
+    return (f"scenario: unknown scenario {short(name, 80)}{suggest(name, names)} (shipped: "
+            f"{', '.join(names)}; or give a path to a .toml file)")
+
+
+def _resolve_base(base, including):
+    """The source a ``base = ...`` names: ``("shipped", name)`` or ``("file", path)``.
+
+    The rule (docs/scenarios.md): a shipped scenario name, or a relative path ending in
+    ``.toml`` resolved against the directory of the including file, with no ``..``; the
+    rest (absolute paths, climbing out, a path in a shipped scenario) is refused.
+    """
+    label = f"base: {short(base, 80)}"
+    if not isinstance(base, str) or not base.strip():
+        _fail(f"{label} is not allowed: expected a shipped scenario name or a relative path "
+              f"to a .toml file")
+    if not base.endswith(".toml"):
+        if _is_shipped(base):
+            return "shipped", base
+        _fail(f"{label} is not a shipped scenario{suggest(base, list_scenarios())} (shipped: "
+              f"{', '.join(list_scenarios())}; a file must end in .toml)")
+    if including is None:
+        _fail(f"{label}: a shipped scenario can only inherit another shipped scenario")
+    p = PurePosixPath(base.replace("\\", "/"))
+    if p.is_absolute() or ".." in p.parts or "\x00" in base:
+        _fail(f"{label} is not allowed: a base file is named relative to the including file "
+              f"({_where(including)}), without '..' and not as an absolute path")
+    return "file", Path(including).parent / Path(*p.parts)
+
+
+def _load_source(kind, ref):
+    """(text, default name, path of the file or None) of a shipped name or a file path."""
+    if kind == "shipped":
+        return (scenario_dir() / f"{ref}.toml").read_text(encoding="utf-8"), ref, None
+    return read_text_file(ref), _default_name(Path(ref).stem), Path(ref)
+
+
+def _raw(name_or_path, seen=()):
+    """The merged raw dict of a scenario argument (a shipped name or a path to a file).
+
+    A name that ends in ``.toml`` or contains a path separator is a file; otherwise a
+    shipped name wins over a file of that name in the working directory.
+    """
+    arg = str(name_or_path)
+    if not arg.strip():
+        _fail("scenario: empty scenario name (see `shipland list`, or give a path to a .toml file)")
+    if isinstance(name_or_path, Path) or arg.endswith(".toml") or "/" in arg or os.sep in arg:
+        source = ("file", Path(arg))
+    elif _is_shipped(arg):
+        source = ("shipped", arg)
+    elif "\x00" not in arg and len(arg) < 4096 and os.path.lexists(arg):
+        source = ("file", Path(arg))
+    else:
+        _fail(_unknown(arg))
+    return _raw_source(source, ())
+
+
+def _raw_source(source, seen):
+    kind, ref = source
+    ident = (kind, os.path.realpath(ref) if kind == "file" else ref)
+    if ident in seen:
+        _fail(f"base: {short(str(ref), 80)} includes itself (a base cycle)")
+    if len(seen) >= MAX_BASE_DEPTH:
+        _fail(f"base: more than {MAX_BASE_DEPTH} levels of base = ... (at {short(str(ref), 80)})")
+    text, default_name, path = _load_source(kind, ref)
+    data = parse_toml(text, _where(ref))
     base = data.pop("base", None)
     data.setdefault("name", default_name)  # a scenario's own name wins over its base's
     if base is not None:
-        if not isinstance(base, str) or base in seen:
-            raise ScenarioError([f"base: {base!r} is not a valid base scenario"])
-        data = _merge(_raw(base, seen + (base,)), data)
+        parent = _raw_source(_resolve_base(base, path), seen + (ident,))
+        parent.pop("expect_failure", None)  # a statement about that scenario, not inherited
+        data = _merge(parent, data)
     return data
 
 
 def parse_override(item):
     """'a.b.c=value' -> (['a','b','c'], value) with value parsed as TOML (else a string)."""
-    if "=" not in item:
-        raise ScenarioError([f"--set: {item!r} must look like dotted.key=value"])
+    if not isinstance(item, str) or "=" not in item:
+        raise ScenarioError([f"--set: {short(item, 80)} must look like dotted.key=value"])
     key, text = item.split("=", 1)
     try:
         value = tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         value = text
+    except RecursionError:
+        raise ScenarioError([f"--set: {short(key, 60)}: value nested too deeply"]) from None
+    except (ValueError, MemoryError) as e:  # an integer of more than 4300 digits
+        raise ScenarioError([f"--set: {short(key, 60)}: {short(str(e), 100)[1:-1]}"]) from None
+    if _depth(value) > MAX_NESTING - 2:
+        raise ScenarioError([f"--set: {short(key, 60)}: value nested too deeply"])
     return key.strip().split("."), value
 
 
@@ -583,7 +747,7 @@ def load_scenario(name_or_path, overrides=()):
         for k in keys[:-1]:
             d = d.setdefault(k, {})
             if not isinstance(d, dict):
-                raise ScenarioError([f"--set: {'.'.join(keys)}: {k} is not a table"])
+                raise ScenarioError([f"--set: {short('.'.join(keys), 80)}: {short(k, 40)} is not a table"])
         d[keys[-1]] = value
     return from_dict(data)
 

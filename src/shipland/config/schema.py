@@ -6,8 +6,10 @@ error (unknown key, wrong type, non-finite value, out of range, bad choice, wron
 length) as one line naming the dotted key, the value and the rule.
 """
 
+import difflib
 import math
 import re
+import reprlib
 import typing
 from dataclasses import MISSING, dataclass, field, fields, is_dataclass
 from types import MappingProxyType
@@ -21,15 +23,25 @@ class ScenarioError(ValueError):
         super().__init__("\n".join(self.errors))
 
 
+TEXT_MAX = 1000  # characters of a free text field (a name: its own pattern)
+
+
 def spec(default, unit="", doc="", lo=None, hi=None, lo_open=False, hi_open=False,
-         choices=None, n=None, integer=False):
-    """A validated scenario field. ``n``: length of a list field; ``integer``: whole number."""
+         choices=None, n=None, integer=False, pattern=None, max_len=TEXT_MAX, never=None):
+    """A validated scenario field. ``n``: length of a list field; ``integer``: whole number.
+
+    Text fields: ``pattern`` (a regular expression the whole value must match, e.g. a
+    file-name-safe scenario name) and ``max_len`` characters; control characters are
+    refused. ``never``: the number that means "never" (e.g. a fault start time); the
+    input may say ``"never"`` instead and ``shipland show`` writes it so.
+    """
     if isinstance(default, list):
         default = tuple(default)
     item = default[0] if isinstance(default, tuple) else default
     kind = "bool" if isinstance(item, bool) else "text" if isinstance(item, str) else "number"
     meta = dict(unit=unit, doc=doc, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
-                choices=choices, n=n, integer=integer, kind=kind)
+                choices=choices, n=n, integer=integer, kind=kind, pattern=pattern,
+                max_len=max_len, never=never)
     return field(default=default, metadata=meta)
 
 
@@ -49,7 +61,8 @@ def table(doc=""):
     Stored read-only (``types.MappingProxyType``) with float values / tuples of floats.
     """
     meta = dict(unit="", doc=doc, lo=None, hi=None, lo_open=False, hi_open=False,
-                choices=None, n=None, integer=False, kind="table")
+                choices=None, n=None, integer=False, kind="table", pattern=None,
+                max_len=None, never=None)
     return field(default_factory=lambda: MappingProxyType({}), metadata=meta)
 
 
@@ -98,10 +111,51 @@ def _check_table(key, value, errors):
     return MappingProxyType(out) if ok else None
 
 
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 2, 6, 6, 4
+_REPR.maxstring, _REPR.maxother, _REPR.maxlong = 60, 60, 40
+
+
 def short(value, limit=80):
-    """``repr(value)``, cut to ``limit`` characters (error lines stay short)."""
-    r = repr(value)
-    return r if len(r) <= limit else r[:limit - 12] + "...(cut)" + r[-4:]
+    """A bounded ``repr(value)`` of at most ``limit`` characters, for error lines.
+
+    Cheap on anything (a 10^6-element list, a 3000-deep nesting, a 5000-digit integer,
+    a 5 MB string): only the first items, levels and characters are looked at. Every
+    message that echoes a user's value goes through this (docs/reliability.md).
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 128:
+        r = f"<a {'negative ' if value < 0 else ''}integer of about " \
+            f"{int(value.bit_length() * 0.30103) + 1} digits>"
+    else:
+        try:
+            r = _REPR.repr(value)
+        except Exception:  # noqa: BLE001 - a message must never fail
+            r = f"<{type(value).__name__}>"
+    return r if len(r) <= limit else r[:max(limit - 8, 1)] + "...(cut)"
+
+
+def suggest(word, choices):
+    """`` (did you mean 'x'?)`` for the closest of ``choices``, or an empty string."""
+    if not isinstance(word, str) or len(word) > 200:
+        return ""
+    close = difflib.get_close_matches(word, [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def join_limited(items, limit=160):
+    """``a, b, c`` cut to about ``limit`` characters (``..., and N more``)."""
+    out, n = [], 0
+    items = [str(i) for i in items]
+    for k, it in enumerate(items):
+        if n + len(it) > limit and out:
+            return ", ".join(out) + f", and {len(items) - k} more"
+        out.append(it)
+        n += len(it) + 2
+    return ", ".join(out)
+
+
+def _num_text(v):
+    return str(v) if isinstance(v, int) and not isinstance(v, bool) else f"{v:g}"
 
 
 def rule_text(meta):
@@ -113,48 +167,82 @@ def rule_text(meta):
     if meta.get("kind") == "bool":
         return "true or false"
     if meta.get("kind") == "text":
-        return "any text"
+        if meta.get("pattern"):
+            return (f"a name of 1 to {meta['max_len']} letters, digits, '.', '_' or '-', "
+                    f"starting with a letter or digit")
+        return f"text of at most {meta.get('max_len') or TEXT_MAX} characters"
     parts = []
     if meta["lo"] is not None:
-        parts.append(f"{'>' if meta['lo_open'] else '>='} {meta['lo']:g}")
+        parts.append(f"{'>' if meta['lo_open'] else '>='} {_num_text(meta['lo'])}")
     if meta["hi"] is not None:
-        parts.append(f"{'<' if meta['hi_open'] else '<='} {meta['hi']:g}")
+        parts.append(f"{'<' if meta['hi_open'] else '<='} {_num_text(meta['hi'])}")
     kind = "whole number" if meta["integer"] else "number"
     rng = f"{kind} {' and '.join(parts)}" if parts else f"finite {kind}"
+    if meta.get("never") is not None:
+        rng += f', or "never" (= {_num_text(meta["never"])})'
     if meta["n"] is not None:
         return f"list of {meta['n']} items, each a {rng}"
     return rng
 
 
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
+
+
+def _check_text(key, value, meta, errors):
+    choices = meta["choices"]
+    if choices:
+        if value not in choices:
+            errors.append(f"{key}: {short(value)} is not allowed: expected {rule_text(meta)}"
+                          f"{suggest(value, choices)}")
+            return None
+        return value
+    m = _CONTROL.search(value)
+    if m:
+        errors.append(f"{key}: {short(value)} is not allowed: it contains the control "
+                      f"character {m.group()!r} (expected {rule_text(meta)})")
+        return None
+    limit = meta.get("max_len") or TEXT_MAX
+    pattern = meta.get("pattern")
+    if len(value) > limit or (pattern and not re.fullmatch(pattern, value)):
+        what = f"{len(value)} characters" if len(value) > limit else "not a safe name"
+        errors.append(f"{key}: {short(value)} is not allowed ({what}): expected {rule_text(meta)}")
+        return None
+    return value
+
+
 def _check_scalar(key, value, default, meta, errors):
     if isinstance(default, bool):
         if not isinstance(value, bool):
-            errors.append(f"{key}: {value!r} is not allowed: expected true or false")
+            errors.append(f"{key}: {short(value)} is not allowed: expected true or false")
             return None
         return value
     if isinstance(default, str):
         if isinstance(value, int) and not isinstance(value, bool) and meta["choices"] \
                 and str(value) in meta["choices"]:
             value = str(value)  # e.g. sea_state = 2
-        if not isinstance(value, str) or (meta["choices"] and value not in meta["choices"]):
-            errors.append(f"{key}: {value!r} is not allowed: expected {rule_text(meta)}")
+        if not isinstance(value, str):
+            errors.append(f"{key}: {short(value)} is not allowed: expected {rule_text(meta)}")
             return None
-        return value
+        return _check_text(key, value, meta, errors)
+    if meta.get("never") is not None and value == "never":
+        return int(meta["never"]) if isinstance(default, int) else float(meta["never"])
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        errors.append(f"{key}: {value!r} is not allowed: expected a {rule_text(meta)}")
+        errors.append(f"{key}: {short(value)} is not allowed: expected a {rule_text(meta)}")
         return None
     if (isinstance(value, int) and abs(value) > 1e308) or not math.isfinite(value):
-        errors.append(f"{key}: {value!r} is not allowed: expected a finite value "
+        errors.append(f"{key}: {short(value)} is not allowed: expected a finite value "
                       f"({rule_text(meta)})")
         return None
     if meta["integer"] and value != int(value):
-        errors.append(f"{key}: {value!r} is not allowed: expected a {rule_text(meta)}")
+        errors.append(f"{key}: {short(value)} is not allowed: expected a {rule_text(meta)}")
         return None
+    if meta["integer"]:
+        value = int(value)  # compare exactly (a float near 2**63 is not below it)
     lo, hi = meta["lo"], meta["hi"]
     bad = ((lo is not None and (value < lo or (meta["lo_open"] and value == lo)))
            or (hi is not None and (value > hi or (meta["hi_open"] and value == hi))))
     if bad:
-        errors.append(f"{key}: {value!r} is out of range: expected {rule_text(meta)}")
+        errors.append(f"{key}: {short(value)} is out of range: expected {rule_text(meta)}")
         return None
     return int(value) if isinstance(default, int) else float(value)
 
@@ -162,7 +250,8 @@ def _check_scalar(key, value, default, meta, errors):
 def _check_value(key, value, default, meta, errors):
     if isinstance(default, tuple):
         if not isinstance(value, (list, tuple)) or len(value) != meta["n"]:
-            errors.append(f"{key}: {value!r} is not allowed: expected {rule_text(meta)}")
+            got = f" (got {len(value)} items)" if isinstance(value, (list, tuple)) else ""
+            errors.append(f"{key}: {short(value)} is not allowed{got}: expected {rule_text(meta)}")
             return None
         item_meta = dict(meta, n=None)
         out = [_check_scalar(f"{key}[{i}]", v, default[0], item_meta, errors)
@@ -174,14 +263,17 @@ def _check_value(key, value, default, meta, errors):
 def build(cls, data, prefix, errors):
     """Build dataclass ``cls`` from ``data``; problems are appended to ``errors``."""
     if not isinstance(data, dict):
-        errors.append(f"{prefix or 'scenario'}: expected a table of keys, got {data!r}")
+        errors.append(f"{prefix or 'scenario'}: expected a table of keys, got {short(data)}")
         data = {}
     hints = typing.get_type_hints(cls)
     names = {f.name for f in fields(cls)}
     for key in data:
         if key not in names:
-            where = f"{prefix}.{key}" if prefix else key
-            errors.append(f"{where}: unknown key (allowed: {', '.join(sorted(names))})")
+            shown = key if isinstance(key, str) and len(key) <= 60 and key.isprintable() \
+                else short(key, 60)
+            where = f"{prefix}.{shown}" if prefix else shown
+            errors.append(f"{where}: unknown key{suggest(key, names)} "
+                          f"(allowed: {join_limited(sorted(names))})")
     values = {}
     for f in fields(cls):
         key = f"{prefix}.{f.name}" if prefix else f.name
@@ -223,11 +315,16 @@ def iter_fields(cls, prefix=""):
             yield key, ({} if f.metadata.get("kind") == "table" else f.default), f.metadata
 
 
+def _toml_string(v):
+    out = v.replace("\\", "\\\\").replace('"', '\\"')
+    return '"' + _CONTROL.sub(lambda m: f"\\u{ord(m.group()):04x}", out) + '"'
+
+
 def _toml_value(v):
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return _toml_string(v)
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     return repr(v)
@@ -243,5 +340,38 @@ def to_toml(d, prefix=""):
     return "\n".join(lines)
 
 
-__all__ = ["ScenarioError", "spec", "section", "table", "short", "build", "to_dict", "to_toml", "iter_fields",
+def _comment(meta):
+    doc = meta.get("doc", "") + (f" [{meta['unit']}]" if meta.get("unit") else "")
+    return "; ".join(p for p in (doc.strip(), rule_text(meta)) if p)
+
+
+def annotated_toml(obj, prefix=""):
+    """TOML of a dataclass with every field's unit, allowed values and meaning as a comment
+    (``shipland show``). A field's "never" number is written ``"never"``; the text reads
+    back to the same object."""
+    lines, subs = [], []
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        if is_dataclass(v) or f.metadata.get("kind") == "table":
+            subs.append((f, v))
+            continue
+        meta = f.metadata
+        if meta.get("never") is not None and v == meta["never"]:
+            text = '"never"'
+        else:
+            text = _toml_value(list(v) if isinstance(v, tuple) else v)
+        lines.append(f"{f.name} = {text}  # {_comment(meta)}")
+    for f, v in subs:
+        name = f"{prefix}.{f.name}" if prefix else f.name
+        if is_dataclass(v):
+            lines += ["", f"[{name}]", annotated_toml(v, name)]
+        else:
+            lines += ["", f"[{name}]  # {f.metadata.get('doc', '')}"]
+            lines += [f"{k} = {_toml_value(list(x) if isinstance(x, tuple) else x)}"
+                      for k, x in v.items()]
+    return "\n".join(ln for ln in lines)
+
+
+__all__ = ["ScenarioError", "spec", "section", "table", "short", "suggest", "join_limited",
+           "annotated_toml", "build", "to_dict", "to_toml", "iter_fields",
            "rule_text", "dataclass"]

@@ -204,9 +204,10 @@ def format_table(rows, paper=True):
         lines.append(f"note: {name} ended early: {status} (entries inf)")
     if paper:
         lines.append("")
-        lines.append("paper (sample sums at 100 Hz):")
+        lines.append("Table 3 as printed in the paper (its sample sums at 100 Hz; compare with "
+                     "the rows of convention 'paper' above):")
         for (name, metric), v in PAPER_TABLE3.items():
-            lines.append(f"{name:<16} {metric:<5} {'paper':<10} " + " ".join(f"{x:>11.5g}" for x in v))
+            lines.append(f"{name:<16} {metric:<5} {'printed':<10} " + " ".join(f"{x:>11.5g}" for x in v))
     return "\n".join(lines)
 
 

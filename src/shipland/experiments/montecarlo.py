@@ -20,18 +20,23 @@ chunk files on disk.
 
 Resume. Every file is written atomically (temporary file + rename, ``shipland.sim.io``),
 so a kill at any moment leaves only complete files (and perhaps a stale ``.*.tmp``,
-removed on the next start). Rerunning with the same scenario, ``n_runs`` and seed
+removed on the next start, under the lock). Rerunning with the same scenario, ``n_runs`` and seed
 continues: finished chunk files are read, never recomputed. The chunk size is *not*
 part of the identity of a study: resuming with another ``chunk`` reuses every finished
 run and splits only the missing runs into chunks of the new size. Rerunning with another
 scenario content (sha256 of the resolved TOML with sim.seed = 0), ``n_runs`` or seed into
 the same directory is refused
 (:class:`ManifestMismatchError`, a ``ValueError``; exit code 2 on the command line),
-before anything is touched. One process at a time may work in a directory (a lock file).
+before anything is touched, unless ``force`` (the old study is then removed first). The
+output policy (a directory holding another kind of result, or files that are not a
+result) is ``shipland.sim.io.check_output_dir``; one process at a time may work in a
+directory (``shipland.sim.io.DirLock``).
 
-Schedulers. ``None``: this process, threads over runs (``simulate``'s thread pool);
-``"local:K"``: a ``dask.distributed.LocalCluster`` of K worker processes (one thread
-each), one task per chunk; ``"tcp://HOST:PORT"``: an existing dask scheduler. Workers
+Schedulers (``shipland.experiments.schedulers``). ``None``: this process, threads over
+runs (``simulate``'s thread pool); ``"local:K"``: a ``dask.distributed.LocalCluster`` of K
+worker processes (one thread each), one task per chunk; ``"tcp://HOST:PORT"``: an existing
+dask scheduler, connected with a timeout (``connect_timeout``, default 10 s) before any
+file is written. Workers
 get the scenario as TOML text and rebuild it (no pickled dataclasses); the rows come
 back to this process, which alone writes files (workers need no shared disk).
 """
@@ -51,8 +56,10 @@ from pathlib import Path
 
 import numpy as np
 
-from shipland.config.schema import ScenarioError
+from shipland.config.schema import ScenarioError, short
 from shipland.core import layout as L
+from shipland.experiments.schedulers import (DEFAULT_CONNECT_TIMEOUT, SchedulerError,
+                                             open_scheduler, parse_scheduler, timeout_errors)
 from shipland.sim.realize import DRAW_NAMES
 
 FORMAT = "shipland-montecarlo/2"
@@ -67,6 +74,8 @@ TIMING_KEYS = ("runs_per_s", "timing")  # the only non-reproducible keys of summ
 RADII = (0.4, 0.45)  # m, Fig. 14: "available" radius (D1) and the landing requirement R
 Z95 = 1.959963984540054
 CHUNK_RE = re.compile(r"^chunk-(\d+)-(\d+)\.csv$")
+MAX_RUNS = 1_000_000   # runs per study (rows are held in memory for the summary)
+MAX_THREADS = 4096
 
 
 class MonteCarloError(ScenarioError):
@@ -255,7 +264,8 @@ def _check_manifest(out_dir, manifest, toml_text):
     try:
         old = json.loads(path.read_text())
     except (OSError, ValueError) as e:
-        raise ManifestMismatchError([f"{path}: unreadable manifest ({e}); use another --out"]) from None
+        raise ManifestMismatchError([f"{short(str(path), 120)}: unreadable manifest "
+                                     f"({short(str(e), 80)[1:-1]}); use another --out"]) from None
     diffs = []
     if old.get("format") != FORMAT:
         diffs.append(f"format: existing {old.get('format')!r}, expected {FORMAT!r}")
@@ -273,33 +283,6 @@ def _check_manifest(out_dir, manifest, toml_text):
         raise ManifestMismatchError(
             [f"{out_dir} holds a Monte-Carlo study with other arguments; refusing to mix them "
              f"(nothing was changed; choose another --out or the same arguments):"] + diffs)
-
-
-class _Lock:
-    """An exclusive lock on ``out_dir/.lock`` (released by the OS if the process dies)."""
-
-    def __init__(self, out_dir):
-        self.path = out_dir / ".lock"
-        self.fd = None
-
-    def __enter__(self):
-        try:
-            import fcntl
-        except ImportError:  # pragma: no cover - not POSIX
-            return self
-        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            os.close(self.fd)
-            self.fd = None
-            raise MonteCarloError([f"{self.path.parent}: another shipland montecarlo is working "
-                                   f"in this directory"]) from None
-        return self
-
-    def __exit__(self, *exc):
-        if self.fd is not None:
-            os.close(self.fd)  # closing releases the flock
 
 
 def _done_chunks(chunk_dir, n_runs, note):
@@ -331,90 +314,61 @@ def _done_chunks(chunk_dir, n_runs, note):
 # schedulers
 # --------------------------------------------------------------------------------------
 
-def parse_scheduler(spec):
-    """None | 'local:K' | 'tcp://HOST:PORT' (also tls://, ws://...) -> (kind, value)."""
-    if spec is None or spec == "" or spec == "threads":
-        return "threads", None
-    s = str(spec)
-    m = re.fullmatch(r"local:(\d+)", s)
-    if m and int(m.group(1)) >= 1:
-        return "local", int(m.group(1))
-    if re.fullmatch(r"(tcp|tls|ws|wss|inproc|ucx)://\S+", s):
-        return "address", s
-    raise MonteCarloError([f"scheduler: {s!r} is not allowed: expected 'local:K' (K >= 1 worker "
-                           f"processes) or a dask scheduler address like 'tcp://HOST:PORT'"])
-
-
 def _run_threads(pending, toml_text, root_seed, threads, on_done):
     for lo, hi in pending:
         on_done(lo, hi, run_chunk(toml_text, lo, hi, root_seed, threads=threads))
 
 
-def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise MonteCarloError(["scheduler: dask.distributed is not installed "
-                               "(pip install 'shipland[dask]')"]) from None
-    cluster = None
-    if kind == "local":
-        cluster = LocalCluster(n_workers=value, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=40)
-        client = Client(cluster)
-    else:
-        try:
-            client = Client(value, timeout=30)
-        except (OSError, TimeoutError) as e:
-            raise MonteCarloError([f"scheduler: cannot connect to {value!r}: {e}"]) from None
-    try:
-        futures = {client.submit(run_chunk, toml_text, lo, hi, root_seed, 1, pure=False,
-                                 key=f"shipland-chunk-{token}-{lo}-{hi}"): (lo, hi)
-                   for lo, hi in pending}
-        for fut in as_completed(futures):
-            lo, hi = futures[fut]
-            on_done(lo, hi, fut.result())
-            fut.release()
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+def _run_dask(pending, toml_text, root_seed, client, on_done, token):
+    from distributed import as_completed
+
+    futures = {client.submit(run_chunk, toml_text, lo, hi, root_seed, 1, pure=False,
+                             key=f"shipland-chunk-{token}-{lo}-{hi}"): (lo, hi)
+               for lo, hi in pending}
+    for fut in as_completed(futures, loop=client.loop):
+        lo, hi = futures[fut]
+        on_done(lo, hi, fut.result())
+        fut.release()
 
 
 # --------------------------------------------------------------------------------------
 # the study
 # --------------------------------------------------------------------------------------
 
-def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=None, progress=True,
-                   threads=None):
-    """Run (or resume) a Monte-Carlo study; returns the summary dict (see the module doc).
+def _whole(v, lo, hi=None):
+    return (not isinstance(v, bool) and isinstance(v, (int, np.integer)) and v >= lo
+            and (hi is None or v <= hi))
 
-    scenario : Scenario; its ``sim.seed`` is replaced by ``root_seed``.
-    n_runs : number of runs (run indices 0 .. n_runs-1); root_seed : root seed (>= 0).
-    chunk : runs per chunk (the unit of resume and of dask tasks); results do not depend on it.
-    scheduler : None (threads in this process), 'local:K' or 'tcp://HOST:PORT' (dask).
-    threads : threads per chunk with scheduler None (default: all cores).
-    progress : tqdm bar (runs, ETA) on stderr. The figure (landing_points.png) is drawn by
-    the caller (``shipland.plotting.montecarlo.plot_landing_points``; the CLI does).
-    """
-    from shipland.config.scenario import from_dict
-    from shipland.sim.io import atomic_write_text, write_json
+
+def argument_errors(n_runs, root_seed, chunk=64, scheduler=None, threads=None,
+                    connect_timeout=DEFAULT_CONNECT_TIMEOUT):
+    """Every problem with the arguments of a study, one line each (empty list: fine);
+    checked before any work."""
+    from shipland.config.scenario import SEED_MAX
 
     errors = []
-    if isinstance(n_runs, bool) or not isinstance(n_runs, (int, np.integer)) or n_runs < 1:
-        errors.append(f"runs: {n_runs!r} is not allowed: expected a whole number >= 1")
-    if isinstance(root_seed, bool) or not isinstance(root_seed, (int, np.integer)) or root_seed < 0:
-        errors.append(f"seed: {root_seed!r} is not allowed: expected a whole number >= 0")
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
-        errors.append(f"chunk: {chunk!r} is not allowed: expected a whole number >= 1 (runs per chunk)")
-    if threads is not None and (not isinstance(threads, (int, np.integer)) or threads < 1):
-        errors.append(f"threads: {threads!r} is not allowed: expected a whole number >= 1")
+    if not _whole(n_runs, 1, MAX_RUNS):
+        errors.append(f"runs: {short(n_runs)} is not allowed: expected a whole number >= 1 and "
+                      f"<= {MAX_RUNS}")
+    if not _whole(root_seed, 0, SEED_MAX):
+        errors.append(f"seed: {short(root_seed)} is not allowed: expected a whole number >= 0 "
+                      f"and <= {SEED_MAX}")
+    if not _whole(chunk, 1, MAX_RUNS):
+        errors.append(f"chunk: {short(chunk)} is not allowed: expected a whole number >= 1 and "
+                      f"<= {MAX_RUNS} (runs per chunk)")
+    if threads is not None and not _whole(threads, 1, MAX_THREADS):
+        errors.append(f"threads: {short(threads)} is not allowed: expected a whole number >= 1")
     try:
-        kind, value = parse_scheduler(scheduler)
-    except MonteCarloError as e:
+        parse_scheduler(scheduler)
+    except SchedulerError as e:
         errors += e.errors
-    if errors:
-        raise MonteCarloError(errors)
-    n_runs, root_seed, chunk = int(n_runs), int(root_seed), int(chunk)
+    errors += timeout_errors(connect_timeout, "connect_timeout")
+    return errors
+
+
+def _study(scenario, n_runs, root_seed):
+    """(scenario with the root seed, its TOML, content sha256, manifest) of a study."""
+    from shipland.config.scenario import from_dict
 
     sc = replace(scenario, sim=replace(scenario.sim, seed=root_seed))
     toml_text = sc.to_toml()
@@ -422,87 +376,152 @@ def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=Non
     # identity of the scenario content; the seed is recorded (and compared) on its own
     digest = hashlib.sha256(replace(sc, sim=replace(sc.sim, seed=0)).to_toml().encode()).hexdigest()
     manifest = {"format": FORMAT, "scenario": sc.name, "scenario_sha256": digest,
-                "n_runs": n_runs, "seed": root_seed,
+                "n_runs": int(n_runs), "seed": int(root_seed),
                 "note": "chunk files chunks/chunk-LO-HI.csv hold runs LO..HI-1; the chunk size "
                         "is not part of the study (results do not depend on it)"}
+    return sc, toml_text, digest, manifest
+
+
+def _mismatch(out_dir, manifest, toml_text, force):
+    """The output policy of a study (``shipland.sim.io.check_output_dir``) plus its own
+    identity check: True if ``out_dir`` must be emptied first (``force``), False to start or
+    resume; raises ``OutputError`` / :class:`ManifestMismatchError` (nothing written)."""
+    from shipland.sim.io import check_output_dir
+
+    if check_output_dir(out_dir, "montecarlo", force=force) == "same":
+        try:
+            _check_manifest(Path(out_dir), manifest, toml_text)
+        except ManifestMismatchError:
+            if not force:
+                raise
+            return True
+        return False
+    return force  # "replace" (another kind of result) or "new"
+
+
+def check_study_dir(scenario, n_runs, root_seed, out_dir, force=False):
+    """Raise unless a study of these arguments may start or resume in ``out_dir`` (the
+    checks ``run_montecarlo`` makes first), writing nothing: for a caller that has work to
+    do before the study (the CLI compiles the kernels)."""
+    errors = argument_errors(n_runs, root_seed)
+    if errors:
+        raise MonteCarloError(errors)
+    _, toml_text, _, manifest = _study(scenario, n_runs, root_seed)
+    _mismatch(out_dir, manifest, toml_text, force)
+
+
+def run_montecarlo(scenario, n_runs, root_seed, out_dir, chunk=64, scheduler=None, progress=True,
+                   threads=None, connect_timeout=DEFAULT_CONNECT_TIMEOUT, force=False):
+    """Run (or resume) a Monte-Carlo study; returns the summary dict (see the module doc).
+
+    scenario : Scenario; its ``sim.seed`` is replaced by ``root_seed``.
+    n_runs : number of runs (run indices 0 .. n_runs-1, at most ``MAX_RUNS``);
+    root_seed : root seed (0 .. 2**63 - 1).
+    chunk : runs per chunk (the unit of resume and of dask tasks); results do not depend on it.
+    scheduler : None (threads in this process), 'local:K' or 'tcp://HOST:PORT' (dask).
+    connect_timeout : seconds to wait for a dask scheduler to answer (nothing is written
+        before it does).
+    force : replace a study with other arguments, or another kind of result, in ``out_dir``.
+    threads : threads per chunk with scheduler None (default: all cores).
+    progress : tqdm bar (runs, ETA) on stderr. The figure (landing_points.png) is drawn by
+    the caller (``shipland.plotting.montecarlo.plot_study``; the CLI does).
+    """
+    from shipland.sim.io import ResultDir, atomic_write_text, write_json
+
+    errors = argument_errors(n_runs, root_seed, chunk, scheduler, threads, connect_timeout)
+    if errors:
+        raise MonteCarloError(errors)
+    n_runs, root_seed, chunk = int(n_runs), int(root_seed), int(chunk)
+
+    sc, toml_text, digest, manifest = _study(scenario, n_runs, root_seed)
 
     def note(text):
         if progress:
             print(f"montecarlo: {text}", file=sys.stderr, flush=True)
 
     out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise MonteCarloError([f"out: {str(out_dir)!r} exists and is not a directory"])
     mpath = out_dir / "manifest.json"
     chunk_dir = out_dir / "chunks"
 
-    def check_existing():
-        if mpath.exists():
-            _check_manifest(out_dir, manifest, toml_text)
-        elif out_dir.is_dir():
-            foreign = [p.name for p in out_dir.iterdir()
-                       if p.name != ".lock" and not (p.name.startswith(".") and p.name.endswith(".tmp"))]
-            if foreign:
-                raise ManifestMismatchError([f"{out_dir} is not empty and holds no Monte-Carlo "
-                                             f"manifest.json ({', '.join(sorted(foreign)[:5])}); "
-                                             f"refusing to write into it; choose another --out"])
+    def mismatch():
+        return _mismatch(out_dir, manifest, toml_text, force)
 
-    check_existing()  # before touching anything
-    out_dir.mkdir(parents=True, exist_ok=True)
-    with _Lock(out_dir):
-        check_existing()  # again, under the lock (another process may have started meanwhile)
-        if not mpath.exists():
-            for p in out_dir.iterdir():
-                if p.name.startswith(".") and p.name.endswith(".tmp"):
-                    p.unlink(missing_ok=True)
-            write_json(mpath, manifest)  # first: a directory with any of our files has one
-        if not (out_dir / "scenario.toml").is_file():
-            atomic_write_text(out_dir / "scenario.toml", toml_text)
-        chunk_dir.mkdir(exist_ok=True)
-        done = _done_chunks(chunk_dir, n_runs, note)
-        n_reused = len(done)
-        missing = [i for i in range(n_runs) if i not in done]
-        pending = _split(missing, chunk)
-        if n_reused:
-            note(f"resuming in {out_dir}: {n_reused} of {n_runs} runs already done, "
-                 f"{len(missing)} to go in {len(pending)} chunks")
+    mismatch()  # before touching anything (refusals: nothing written, no connection)
+    with open_scheduler(scheduler, connect_timeout) as client:  # before writing anything
+        with ResultDir(out_dir, "montecarlo", force=force, staging=False) as rd:
+            if mismatch() and mpath.exists():  # again, under the lock
+                rd.discard()
+            if not mpath.exists():
+                write_json(mpath, manifest)  # first: a directory with any of our files has one
+            if not (out_dir / "scenario.toml").is_file():
+                atomic_write_text(out_dir / "scenario.toml", toml_text)
+            chunk_dir.mkdir(exist_ok=True)
+            done = _done_chunks(chunk_dir, n_runs, note)
+            n_reused = len(done)
+            missing = [i for i in range(n_runs) if i not in done]
+            pending = _split(missing, chunk)
+            if n_reused:
+                note(f"resuming in {out_dir}: {n_reused} of {n_runs} runs already done, "
+                     f"{len(missing)} to go in {len(pending)} chunks")
 
-        from tqdm import tqdm
+            from tqdm import tqdm
 
-        bar = tqdm(total=n_runs, initial=n_reused, unit="run", desc=sc.name, file=sys.stderr,
-                   disable=not progress, dynamic_ncols=True, smoothing=0.1)
+            bar = tqdm(total=n_runs, initial=n_reused, unit="run", desc=sc.name, file=sys.stderr,
+                       disable=not progress, dynamic_ncols=True, smoothing=0.1)
 
-        def on_done(lo, hi, rows):
-            atomic_write_text(chunk_dir / f"chunk-{lo}-{hi}.csv", rows_csv(rows))
-            for r in rows:
-                done[r["run"]] = r
-            bar.update(hi - lo)
+            def on_done(lo, hi, rows):
+                atomic_write_text(chunk_dir / f"chunk-{lo}-{hi}.csv", rows_csv(rows))
+                for r in rows:
+                    done[r["run"]] = r
+                bar.update(hi - lo)
 
-        t0 = time.perf_counter()
-        try:
-            if pending:
-                if kind == "threads":
-                    _run_threads(pending, toml_text, root_seed, threads, on_done)
-                else:
-                    _run_dask(pending, toml_text, root_seed, kind, value, on_done, digest[:12])
-        finally:
-            bar.close()
-        elapsed = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            try:
+                if pending:
+                    if client is None:
+                        _run_threads(pending, toml_text, root_seed, threads, on_done)
+                    else:
+                        _run_dask(pending, toml_text, root_seed, client, on_done, digest[:12])
+            finally:
+                bar.close()
+            elapsed = time.perf_counter() - t0
 
-        # the final files come from the chunk files on disk, whatever computed them
-        rows = [r for _, r in sorted(_done_chunks(chunk_dir, n_runs, note).items())]
-        if [r["run"] for r in rows] != list(range(n_runs)):
-            raise RuntimeError(f"{chunk_dir}: runs missing after the study")  # pragma: no cover
-        m = sc.mission
-        summary = summarize(rows, sc.name, root_seed, success_criterion={
-            "radius_m": m.success_radius, "max_sink_rate_m_s": m.max_sink_rate,
-            "max_attitude_deg": m.max_attitude_deg})
-        summary["scenario_sha256"] = digest
-        n_new = len(missing)
-        summary["runs_per_s"] = n_new / elapsed if n_new and elapsed > 0 else None
-        summary["timing"] = {"elapsed_s": elapsed, "runs_computed": n_new, "runs_reused": n_reused,
-                             "chunk": chunk, "scheduler": scheduler or "threads",
-                             "threads": threads}
-        atomic_write_text(out_dir / "landings.csv", rows_csv(rows))
-        write_json(out_dir / "summary.json", summary)  # last: marks a finished study
+            # the final files come from the chunk files on disk, whatever computed them
+            rows = [r for _, r in sorted(_done_chunks(chunk_dir, n_runs, note).items())]
+            if [r["run"] for r in rows] != list(range(n_runs)):
+                raise RuntimeError(f"{chunk_dir}: runs missing after the study")  # pragma: no cover
+            m = sc.mission
+            summary = summarize(rows, sc.name, root_seed, success_criterion={
+                "radius_m": m.success_radius, "max_sink_rate_m_s": m.max_sink_rate,
+                "max_attitude_deg": m.max_attitude_deg})
+            summary["scenario_sha256"] = digest
+            n_new = len(missing)
+            summary["runs_per_s"] = n_new / elapsed if n_new and elapsed > 0 else None
+            summary["timing"] = {"elapsed_s": elapsed, "runs_computed": n_new, "runs_reused": n_reused,
+                                 "chunk": chunk, "scheduler": scheduler or "threads",
+                                 "threads": threads}
+            atomic_write_text(out_dir / "landings.csv", rows_csv(rows))
+            write_json(out_dir / "summary.json", summary)  # last: marks a finished study
     return summary
+
+
+def parse_landings_file(path):
+    """The rows of a ``landings.csv`` with every failure as one ``ScenarioError`` line."""
+    from shipland.sim.io import ResultFileError
+
+    p = Path(path)
+    where = short(str(p), 120)
+    try:
+        text = p.read_text(encoding="utf-8")
+        rows = parse_rows(text)
+    except UnicodeDecodeError:
+        raise ResultFileError([f"{where}: not UTF-8 text (not a landings.csv of shipland "
+                               f"montecarlo)"]) from None
+    except OSError as e:
+        raise ResultFileError([f"{where}: cannot read ({e.strerror})"]) from None
+    except (ValueError, KeyError, csv.Error) as e:
+        raise ResultFileError([f"{where}: not a landings.csv of shipland montecarlo "
+                               f"({short(str(e), 100)[1:-1]})"]) from None
+    if not rows:
+        raise ResultFileError([f"{where}: a landings.csv without rows"])
+    return rows

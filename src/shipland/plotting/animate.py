@@ -45,14 +45,9 @@ def load_run_dataset(source):
         return source
     if hasattr(source, "dataset") and callable(source.dataset):
         return source.dataset()
-    p = Path(source)
-    if p.is_dir():
-        p = p / "timeseries.nc"
-    if not p.is_file():
-        raise FileNotFoundError(f"{p}: no such file (a result directory from `shipland run` "
-                                f"contains timeseries.nc)")
-    with xr.open_dataset(p) as ds:
-        return ds.load()
+    from shipland.sim.io import open_timeseries
+
+    return open_timeseries(source)  # ResultFileError (a ValueError) for a missing or bad file
 
 
 def rotation(eta):
@@ -92,13 +87,21 @@ def _circle(r, n=36, z=0.0):
 
 def _run_values(ds, run):
     """{name: 1-D array over the valid rows} of run position ``run`` and its scalars."""
+    from shipland.sim.io import ResultFileError
+
     n_runs = ds.sizes.get("run", 1)
     if not 0 <= run < n_runs:
         raise IndexError(f"run {run} out of range: the dataset holds {n_runs} run(s)")
     d = ds.isel(run=run) if "run" in ds.dims else ds
-    valid = np.isfinite(d["xi_1_x"].values)
+    try:
+        valid = np.isfinite(np.asarray(d["xi_1_x"].values, dtype=float))
+        missing = [k for k in ("xi_2_x", "eta_1_phi", "eta_2_phi") if k not in d]
+    except (KeyError, TypeError, ValueError):
+        valid, missing = np.zeros(0, bool), []
+    if missing:
+        raise ResultFileError([f"timeseries.nc: not a shipland time series (no {', '.join(missing)})"])
     if not valid.any():
-        raise ValueError("the run has no logged samples")
+        raise ResultFileError(["timeseries.nc: the run has no logged samples"])
     n = int(np.nonzero(valid)[0][-1]) + 1
     v = {"t": np.asarray(d["time"].values[:n], dtype=float)}
     for body in ("1", "2"):
@@ -151,6 +154,9 @@ def animate(result_dir_or_dataset, out=None, run=0, fps=20, stride=None, max_fra
         other value is labelled "exaggerated" in every frame).
     hold_s : how long the last frame stays.
     """
+    from shipland.sim.extras import require
+
+    require("plot")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection

@@ -9,6 +9,16 @@ AX = ("x", "y", "z")
 ANG = ("phi", "theta", "psi")
 
 
+def log_ticks_plain(ax, values):
+    """Ticks of a log x axis at ``values``, written as plain numbers (5, 10, 20, 50), with no
+    minor labels (matplotlib's default reads "6x10^0, 10^1, 2x10^1")."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+
+    ax.xaxis.set_major_locator(FixedLocator(list(values)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
 def plot_errors(result, path, run=0, title=None, formats=("png",)):
     """Figs. 5 / 8 / 9: relative position errors [m] and attitude errors [rad] versus t [s].
 
@@ -61,6 +71,7 @@ def plot_initial_conditions(rows, results, path, formats=("png",)):
         line, = ax.plot(d, ts, marker="o", label=f"{name} (2 % of peak)")
         ax.plot(d, tb, marker="s", ls="--", color=line.get_color(), label=f"{name} (< 0.1 m)")
     ax.set_xscale("log")
+    log_ticks_plain(ax, sorted({q["initial_distance_m"] for q in rows}))
     ax.set_xlabel("initial distance $d_0$ [m]")
     ax.set_ylabel("settling time [s]")
     ax.set_title("position settling time versus initial distance")

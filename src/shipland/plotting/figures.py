@@ -9,7 +9,29 @@ AX = ("x", "y", "z")
 ANG = ("phi", "theta", "psi")
 
 
-def fig4_trajectories(result, path, run=0):
+def distinct_series(series):
+    """Group (label, values) pairs whose values are identical: [(joined label, values,
+    group size)], in first-seen order, so equal curves are drawn once and say so (two
+    identical constant lines would otherwise hide each other)."""
+    groups = []
+    for label, y in series:
+        y = np.asarray(y)
+        for g in groups:
+            if g[1].shape == y.shape and np.array_equal(g[1], y, equal_nan=True):
+                g[0].append(label)
+                break
+        else:
+            groups.append(([label], y))
+    return [(" = ".join(labels), y, len(labels)) for labels, y in groups]
+
+
+def plot_distinct(ax, t, series, **kw):
+    """``ax.plot`` of each distinct series once, labelled with every name it stands for."""
+    for label, y, n in distinct_series(series):
+        ax.plot(t, y, label=label, **({"lw": 2.0} if n > 1 else {}), **kw)
+
+
+def fig4_trajectories(result, path, run=0, title="Fig. 4: trajectories of the helicopter and the ship"):
     """Fig. 4: 3-D trajectories of helicopter and ship (inertial frame, z up)."""
     fig, _ = figure(1, 1, width=5.5, height=4.5)
     fig.clf()
@@ -24,10 +46,12 @@ def fig4_trajectories(result, path, run=0):
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.legend(loc="upper left")
+    if title:
+        ax.set_title(f"{title} (inertial frame, z up)")
     return save(fig, path)
 
 
-def fig6_inputs(result, path, run=0):
+def fig6_inputs(result, path, run=0, title="Fig. 6: control inputs"):
     """Fig. 6: control inputs (main-rotor thrust, tail thrust, flapping angles)."""
     t = result.series("t", run)
     fig, axs = figure(2, 2, width=7)
@@ -35,6 +59,8 @@ def fig6_inputs(result, path, run=0):
         ax.plot(t, result.series(name, run))
         ax.set_ylabel(f"${name}$ [{unit}]")
         ax.set_xlabel("t [s]")
+    if title:
+        fig.suptitle(title)
     return save(fig, path)
 
 
@@ -42,9 +68,8 @@ def fig_wind(result, path, run=0, title=None):
     """Fig. 7 / 12: external disturbances (forces [N], torques [N m])."""
     t = result.series("t", run)
     fig, axs = figure(2, 1, width=6.5)
-    for a in AX:
-        axs[0, 0].plot(t, result.series(f"d_f_{a}", run), label=f"$d_{{f,{a}}}$")
-        axs[1, 0].plot(t, result.series(f"d_tau_{a}", run), label=f"$d_{{\\tau,{a}}}$")
+    plot_distinct(axs[0, 0], t, [(f"$d_{{f,{a}}}$", result.series(f"d_f_{a}", run)) for a in AX])
+    plot_distinct(axs[1, 0], t, [(f"$d_{{\\tau,{a}}}$", result.series(f"d_tau_{a}", run)) for a in AX])
     axs[0, 0].set_ylabel("force [N]")
     axs[1, 0].set_ylabel("torque [N m]")
     axs[1, 0].set_xlabel("t [s]")

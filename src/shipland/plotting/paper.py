@@ -14,8 +14,9 @@ def paper_figures(rep):
     directory (PNG, and vector PDF where the paper's figure is a plot of curves)."""
     out = rep.out
     r = rep.runs["rpc"]
-    F.fig4_trajectories(r, out / FIGS["fig04"])
-    F.fig6_inputs(r, out / FIGS["fig06"])
+    F.fig4_trajectories(r, out / FIGS["fig04"], title="Fig. 4: trajectories of the helicopter "
+                                                      "and the ship (RPC)")
+    F.fig6_inputs(r, out / FIGS["fig06"], title="Fig. 6: control inputs (RPC)")
     F.fig_wind(r, out / FIGS["fig07"], title="Fig. 7: external disturbances in RPC")
     F.fig_estimates(r, out / "fig07b_estimates_rpc")
     c = rep.comparison

@@ -54,11 +54,9 @@ table.kv td.v { font-family: ui-monospace, Menlo, Consolas, monospace; }
 
 
 def _require_plotly():
-    try:
-        import plotly  # noqa: F401
-    except ImportError:
-        raise ImportError("write_report needs plotly, an optional extra: "
-                          "pip install 'shipland[report]'") from None
+    from shipland.sim.extras import require
+
+    require("report")
 
 
 # --------------------------------------------------------------------------------------
@@ -297,16 +295,45 @@ def _num(text):
     return v if math.isfinite(v) else None
 
 
+LANDING_COLUMNS = ("run", "status", "success", "x", "y")  # what the page needs
+
+
 def read_landing_rows(path):
-    """Rows of ``landings.csv`` (any column order; missing/empty cells -> None)."""
-    with open(path, newline="") as f:
-        rows = []
-        for r in csv.DictReader(f):
-            rows.append({"run": r.get("run"), "status": r.get("status", ""),
-                         "success": str(r.get("success", "")).strip().lower() in ("1", "true", "yes"),
-                         "x": _num(r.get("x")), "y": _num(r.get("y")),
-                         "radius": _num(r.get("radius")), "vz": _num(r.get("vz")),
-                         "touchdown_time_s": _num(r.get("touchdown_time_s"))})
+    """Rows of ``landings.csv`` (any column order, extra columns ignored; empty cells ->
+    None). ``ResultFileError`` (a ValueError) for a file that is not a landings table: no
+    UTF-8, a header without the columns ``LANDING_COLUMNS``, a run that is not a whole
+    number, no rows."""
+    from shipland.config.schema import short
+    from shipland.sim.io import ResultFileError
+
+    where = short(str(path), 120)
+
+    def bad(why):
+        return ResultFileError([f"{where}: not a landings.csv of shipland montecarlo ({why})"])
+
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            header = reader.fieldnames or []
+            lacking = [c for c in LANDING_COLUMNS if c not in header]
+            if lacking:
+                raise bad(f"no column {', '.join(lacking)}")
+            raw = list(reader)
+    except UnicodeDecodeError:
+        raise bad("not UTF-8 text") from None
+    except csv.Error as e:
+        raise bad(short(str(e), 80)[1:-1]) from None
+    if not raw:
+        raise bad("no rows")
+    rows = []
+    for k, r in enumerate(raw):
+        if not str(r.get("run") or "").strip().isdigit():
+            raise bad(f"row {k + 1}: run {short(r.get('run'), 40)} is not a whole number")
+        rows.append({"run": r.get("run"), "status": r.get("status", ""),
+                     "success": str(r.get("success", "")).strip().lower() in ("1", "true", "yes"),
+                     "x": _num(r.get("x")), "y": _num(r.get("y")),
+                     "radius": _num(r.get("radius")), "vz": _num(r.get("vz")),
+                     "touchdown_time_s": _num(r.get("touchdown_time_s"))})
     return rows
 
 
@@ -371,10 +398,9 @@ def write_report(result_dir, out=None, run=0):
     sections, title_bits = [], []
 
     if ts.is_file():
-        import xarray as xr
+        from shipland.sim.io import open_timeseries
 
-        with xr.open_dataset(ts) as ds:
-            ds = ds.load()
+        ds = open_timeseries(ts)  # ResultFileError for a file that is not a time series
         scen = _read_scenario(result_dir, ds)
         xi_d = np.array(scen.get("control", {}).get("xi_d", [0.0, 0.0, 0.5]), dtype=float)
         R_target = float(scen.get("mission", {}).get("success_radius", 0.45))

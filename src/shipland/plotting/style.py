@@ -19,6 +19,9 @@ RC = {
 
 def figure(nrows=1, ncols=1, width=7.0, height=None, **kw):
     """A matplotlib figure in the package style (Agg backend, no display needed)."""
+    from shipland.sim.extras import require
+
+    require("plot")
     import matplotlib
 
     matplotlib.use("Agg", force=False)

@@ -1,5 +1,13 @@
-"""SimResult: what ``simulate`` returns. Plotting and reporting only read it."""
+"""SimResult: what ``simulate`` returns. Plotting and reporting only read it.
 
+``SimResult.dataset()`` is the content of ``timeseries.nc``: CF-1.10 attributes on every
+variable (``units`` in UDUNITS form, ``long_name``, ``standard_name`` where CF has one:
+``time``), flag values for the status and phase codes, and the global ``Conventions``,
+``title``, ``history``, ``source``, ``references`` and the resolved scenario
+(``scenario_toml``), so ``ds["xi_z"].sel(run=0).plot()`` labels both axes.
+"""
+
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -8,6 +16,76 @@ from shipland.core import layout as L
 from shipland.sim.realize import DRAW_NAMES
 
 INFO_TEXT = {L.INFO_DISTANCE: "relative distance beyond envelope.max_distance"}
+
+PAPER_TITLE = ("Fixed-time Autonomous Shipboard Landing Control of a Helicopter with "
+               "External Disturbances")
+CONVENTIONS = "CF-1.10"
+_AXIS = {"x": "x", "y": "y", "z": "z (up)", "phi": "roll phi", "theta": "pitch theta",
+         "psi": "yaw psi"}
+# (pattern, units, long name with {a} = the axis words); first match wins
+_CHANNELS = (
+    (r"xi_1_(x|y|z)", "m", "helicopter position {a} (inertial frame)"),
+    (r"V_1_(x|y|z)", "m s-1", "helicopter velocity {a} (inertial frame)"),
+    (r"eta_1_(phi|theta|psi)", "rad", "helicopter attitude, {a}"),
+    (r"Omega_1_(x|y|z)", "rad s-1", "helicopter body angular rate about {a}"),
+    (r"xi_2_(x|y|z)", "m", "ship position {a} (inertial frame)"),
+    (r"eta_2_(phi|theta|psi)", "rad", "ship attitude, {a}"),
+    (r"V_2_(x|y|z)", "m s-1", "ship body velocity {a}"),
+    (r"Omega_2_(x|y|z)", "rad s-1", "ship body angular rate about {a}"),
+    (r"xi_(x|y|z)", "m", "relative position xi_1 - xi_2, {a} (Eq. 7)"),
+    (r"V_(x|y|z)", "m s-1", "relative velocity, {a}"),
+    (r"eta_(phi|theta|psi)", "rad", "relative attitude eta_1 - eta_2, {a}"),
+    (r"eta_dot_(phi|theta|psi)", "rad s-1", "relative attitude rate, {a}"),
+    (r"T_m", "N", "main rotor thrust T_m (applied)"),
+    (r"T_t", "N", "tail rotor thrust T_t (applied)"),
+    (r"a_s", "rad", "longitudinal flapping angle a_s (applied)"),
+    (r"b_s", "rad", "lateral flapping angle b_s (applied)"),
+    (r"d_f_(x|y|z)", "N", "external disturbance force d_f, {a} (wind, gust, turbulence)"),
+    (r"d_tau_(x|y|z)", "N m", "external disturbance torque d_tau about {a} (body frame)"),
+    (r"d_1_(x|y|z)", "m s-2", "true lumped translational disturbance d_1, {a}"),
+    (r"d_2_(x|y|z)", "rad s-2", "true lumped rotational disturbance d_2, {a}"),
+    (r"eta_1d_(phi|theta|psi)", "rad", "attitude reference eta_1d tracked by the controller, {a}"),
+    (r"Pi_(x|y|z)", "m s-2", "designed translational acceleration Pi_1, {a}"),
+    (r"tau_gamma_(x|y|z)", "N m", "torque tau_gamma of the applied inputs about {a}"),
+    (r"s_([0-2])", "1", "outer-loop sliding variable s_{a} (units of the position error)"),
+    (r"s_([3-5])", "1", "inner-loop sliding variable s_{a} (units of the attitude error)"),
+    (r"d_hat_f_(x|y|z)", "m s-2", "translational disturbance estimate d_hat_f, {a}"),
+    (r"d_hat_t_(x|y|z)", "rad s-2", "rotational disturbance estimate d_hat_t, {a}"),
+    (r"phase", "1", "mission phase"),
+    # per-run summary values (dims: run)
+    (r"status_code", "1", "run status code"),
+    (r"status", None, "run status"),
+    (r"t_end", "s", "time the run ended"),
+    (r"info", "1", "index of the state that ended the run (diverged, left_envelope)"),
+    (r"td_time", "s", "touchdown time"),
+    (r"td_(x|y)", "m", "relative position {a} at touchdown"),
+    (r"td_vz", "m s-1", "relative vertical velocity at touchdown"),
+    (r"td_(phi|theta|psi)", "rad", "relative attitude at touchdown, {a}"),
+    (r"t_switch", "s", "time of the RPC -> RAC switch"),
+    (r"peak_T_m", "N", "peak main rotor thrust"),
+    (r"peak_tau_(x|y|z)", "N m", "peak |tau_gamma| about {a}"),
+    (r"saturated_time", "s", "time the inputs spent at a limit"),
+)
+
+
+def variable_attrs(name):
+    """CF attributes (``units``, ``long_name``) of a ``timeseries.nc`` variable; a name
+    nobody described yet gets ``long_name`` = its name and no units (tests list them)."""
+    for pattern, units, text in _CHANNELS:
+        m = re.fullmatch(pattern, name)
+        if m:
+            a = m.group(1) if m.groups() else ""
+            attrs = {"long_name": text.format(a=_AXIS.get(a, a))}
+            if units is not None:
+                attrs["units"] = units
+            if name == "status_code":
+                attrs.update(flag_values=np.array(sorted(L.STATUS_NAMES), dtype=np.int64),
+                             flag_meanings=" ".join(L.STATUS_NAMES[k] for k in sorted(L.STATUS_NAMES)))
+            if name == "phase":
+                attrs.update(flag_values=np.array([L.PHASE_APPROACH, L.PHASE_DESCENT], dtype=np.int64),
+                             flag_meanings="approach descent")
+            return attrs
+    return {"long_name": name}
 
 
 @dataclass(frozen=True)
@@ -91,13 +169,39 @@ class SimResult:
         data = self.logs.copy()
         for i, k in enumerate(self.n_logged):
             data[i, k:] = np.nan
-        ds = xr.Dataset(coords={"run": self.runs, "time": time})
+        ds = xr.Dataset(coords={
+            "run": ("run", np.asarray(self.runs), {"long_name": "run index (its seed is "
+                                                   "SeedSequence(root_seed, spawn_key=(run,)))"}),
+            "time": ("time", time, {"units": "s", "standard_name": "time", "axis": "T",
+                                    "long_name": "simulated time"})})
         for j, name in enumerate(L.LOG_NAMES):
             if name != "t":
-                ds[name] = (("run", "time"), data[:, :, j])
-        ds["status"] = ("run", [self.status(i) for i in range(self.n_runs)])
+                ds[name] = (("run", "time"), data[:, :, j], variable_attrs(name))
+        ds["status"] = ("run", [self.status(i) for i in range(self.n_runs)], variable_attrs("status"))
         for j, name in enumerate(L.SUMMARY_NAMES):
-            ds[name] = ("run", self.summaries[:, j])
-        ds.attrs.update(scenario=self.scenario.name, root_seed=self.root_seed,
-                        scenario_toml=self.scenario.to_toml(), time_units="s")
+            ds[name] = ("run", self.summaries[:, j], variable_attrs(name))
+        ds.attrs.update(self._global_attrs())
         return ds
+
+    def _global_attrs(self):
+        import datetime
+        import hashlib
+
+        from shipland import __version__
+
+        sc = self.scenario
+        toml = sc.to_toml()
+        sha = hashlib.sha256(toml.encode()).hexdigest()
+        stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        return {
+            "Conventions": CONVENTIONS,
+            "title": f"shipland simulation of scenario {sc.name!r}: helicopter landing on a "
+                     f"moving ship deck",
+            "source": f"shipland {__version__}, scenario {sc.name!r} (resolved TOML in the "
+                      f"attribute scenario_toml, sha256 {sha}), root seed {int(self.root_seed)}, "
+                      f"runs {int(self.runs[0])}..{int(self.runs[-1])}" if len(self.runs) else "",
+            "history": f"{stamp} shipland {__version__}: simulate(scenario {sc.name!r}, root "
+                       f"seed {int(self.root_seed)})",
+            "references": f'"{PAPER_TITLE}" (the paper shipland implements); docs/corrections.md',
+            "scenario": sc.name, "root_seed": np.int64(self.root_seed), "scenario_toml": toml,
+            "scenario_sha256": sha, "time_units": "s"}
