@@ -11,9 +11,10 @@ comes before any work (docs/reliability.md):
 3. ``out_dir_for(out, kind, name, seed, ...)`` (``OutOpt``: the default directory
    convention) and ``shipland.sim.io.ResultDir(out_dir, kind, identity, force)`` (the
    output policy, ``ForceOpt``) -- or ``check_output_dir`` for a study that writes in place;
-4. ``expect_note(sc, sets)``, ``warm_kernels()`` (the one-time compile notice) and
-   ``interrupt_hint(...)`` (what Ctrl-C prints);
-5. ``with rd:`` compute, write into ``rd.work``, ``rd.publish(...)``.
+4. ``warm_kernels()`` (the one-time compile notice) and ``interrupt_hint(...)`` (what
+   Ctrl-C prints);
+5. ``with rd:`` compute, write into ``rd.work``, ``rd.publish(...)``; print the results
+   and ``expect_note(sc, sets)`` (a scenario's declared expected failure).
 
 Dask-backed commands take ``SchedulerOpt`` and ``SchedulerTimeoutOpt`` and pass the
 timeout to ``shipland.experiments.schedulers.open_scheduler``. Exit codes are decided
@@ -204,10 +205,10 @@ def interrupt_hint(text):
 
 
 def expect_note(sc, sets=None):
-    """The scenario's declared expected failure, once, before it runs (stderr)."""
+    """The scenario's declared expected failure, once, under its results (stdout)."""
     if sc.expect_failure:
         extra = " (with your --set overrides this may not apply)" if sets else ""
-        note(f"note: {sc.name} is expected to fail under its literal conditions{extra}: "
+        echo(f"note: {sc.name} is expected to fail under its literal conditions{extra}: "
              f"{sc.expect_failure}")
 
 
@@ -360,7 +361,6 @@ def run(
     out_dir = out_dir_for(out, "run", sc.name, sc.sim.seed)
     identity = scenario_identity(sc)
     rd = ResultDir(out_dir, "run", identity=identity, force=force)  # the policy, before any work
-    expect_note(sc, sets)
     warm_kernels()
 
     from shipland.experiments.metrics import run_summary
@@ -375,6 +375,7 @@ def run(
         write_run_files(result, rd.work, summary)
         rd.publish(**identity)
     echo(summary_table(summary))
+    expect_note(sc, sets)
     echo(f"wrote {out_dir}/ (manifest.json, scenario.toml, timeseries.nc, summary.json)")
 
 
@@ -454,7 +455,6 @@ def montecarlo(
     require_extras(*extras, command="montecarlo")
     out_dir = out_dir_for(out, "montecarlo", sc.name, root_seed, n=runs)
     mc.check_study_dir(sc, runs, root_seed, out_dir, force=force)  # the policy, before any work
-    expect_note(sc, sets)
     warm_kernels()
     interrupt_hint(f"the finished chunks in {out_dir} are kept; rerun the same command to resume")
     s = mc.run_montecarlo(sc, runs, root_seed, out_dir, chunk=chunk, scheduler=scheduler,
@@ -476,8 +476,7 @@ def montecarlo(
             ("runs/s", _fmt(s["runs_per_s"]))]
     width = max(len(k) for k, _ in rows)
     echo("\n".join(f"{k:<{width}}  {v}" for k, v in rows))
-    if sc.expect_failure and not s["successes"]:
-        echo(f"note: no successes, as {sc.name} declares (expect_failure; see the note above)")
+    expect_note(sc, sets)
     echo(f"wrote {out_dir}/ ({', '.join(written)})")
 
 
@@ -532,7 +531,6 @@ def compare(
     identity = {**scenario_identity(sc), "controllers": list(names),
                 "initial_distances_m": list(distances) if distances is not None else None}
     rd = ResultDir(out_dir, "compare", identity=identity, force=force)
-    expect_note(sc, sets)
     warm_kernels()
     note(f"comparing {', '.join(names)} on {sc.name} (seed {sc.sim.seed}, common random numbers) ...")
     interrupt_hint(f"nothing was written to {out_dir}; rerun the same command")
@@ -552,6 +550,7 @@ def compare(
         for r in res.initial_conditions:
             echo(f"{r['controller']:<16} {r['initial_distance_m']:>8g} {r['settling_time_s']:>17.4g} "
                  f"{r['settling_time_10cm_s']:>12.4g}  {r['status']}")
+    expect_note(sc, sets)
     echo(f"wrote {', '.join(str(p) for p in written)}")
 
 
@@ -719,6 +718,8 @@ def main(argv=None):
         room = LINE_MAX - len("error: ") - len(head) - len(tail)
         _error(head + (msg if len(msg) <= room else msg[:room - 8] + "...(cut)") + tail)
         return EXIT_INTERNAL
+    if rv == EXIT_INTERRUPTED:  # typer turns KeyboardInterrupt into Exit(130)
+        typer.echo(_INTERRUPT["hint"], err=True)
     return rv if isinstance(rv, int) else EXIT_OK
 
 

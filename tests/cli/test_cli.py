@@ -163,3 +163,138 @@ def test_console_script(tmp_path):
     assert r.stderr.startswith("error: control.nonsense") and "Traceback" not in r.stderr
     r = subprocess.run(cmd + ["list"], capture_output=True, text=True, cwd=tmp_path, env=env)
     assert r.returncode == 0 and "landing" in r.stdout
+
+
+# --------------------------------------------------------------------------------------
+# CLI basics (issue 16): version, -h, suggestions, show with units, notes, Ctrl-C
+# --------------------------------------------------------------------------------------
+
+def test_version_and_short_help(capsys):
+    import shipland
+
+    code, out, err = cli(capsys, "--version")
+    assert code == 0 and out.strip() == f"shipland {shipland.__version__}"
+    code, out, err = cli(capsys, "-h")
+    assert code == 0 and "Usage: shipland" in out and "run" in out
+    code, out, err = cli(capsys, "run", "-h")
+    assert code == 0 and "--seed" in out and "--force" in out
+
+
+@pytest.mark.parametrize("args,hint", [
+    (["run", "landng"], "did you mean 'landing'?"),
+    (["validate", "rpc", "--set", "sim.duraton=5"], "did you mean 'duration'?"),
+    (["validate", "rpc", "--set", 'control.law="fixed_time"'], "did you mean 'fixed-time'?"),
+    (["rn", "rpc"], "Did you mean 'run'?"),
+])
+def test_misspelt_names_get_a_suggestion(capsys, args, hint):
+    code, out, err = cli(capsys, *args)
+    assert code == 2 and hint in err and len(err.splitlines()) == 1, err
+
+
+def test_show_prints_units_ranges_and_never(capsys):
+    code, out, err = cli(capsys, "show", "rpc")
+    assert code == 0
+    lines = out.splitlines()
+    assert "m = 7.4  # mass (Table 1) [kg]; number > 0" in lines
+    assert any(ln.startswith("dt = 0.001  # RK4 integration step [s]; number > 0 and <= 0.05")
+               for ln in lines)
+    start = next(ln for ln in lines if ln.startswith("start = "))
+    assert start.startswith('start = "never"') and "1e+09" not in start.split("#")[0]
+    assert "1000000000.0" not in out
+    data = tomllib.loads(out)                       # still a valid scenario file
+    assert from_dict(data) == load_scenario("rpc")
+    code, out, err = cli(capsys, "validate", "rpc", "--set", "faults.start=never")
+    assert code == 0
+
+
+def test_summary_table_explains_a_channel_that_never_settles():
+    from shipland.cli import summary_table
+
+    s = {"status": "touchdown", "reason": "", "scenario": "x", "root_seed": 0, "seed_run": 0,
+         "t_end_s": 10.0, "t_switch_s": 5.0, "settling_time_s": {"x": float("inf"), "z": 1.5},
+         "iae": {"x": 1.0, "z": 2.0}, "peak_thrust_N": 80.0, "saturated_time_s": 0.0,
+         "touchdown": {"time_s": 10.0, "radius": 0.1, "x": 0.1, "y": 0.0, "vz": -0.2,
+                       "phi": 0.0, "theta": 0.0, "psi": 0.0}, "success": True}
+    text = summary_table(s)
+    assert "x never*" in text and "inf" not in text
+    assert "* never: the error did not stay within 2 % of its peak" in text
+    s["settling_time_s"] = {"x": 1.0}
+    assert "never" not in summary_table(s)
+
+
+def test_expected_failure_note_and_no_inheritance(capsys, tmp_path):
+    code, out, err = cli(capsys, "montecarlo", "mc-d1", "--runs", "2", "--quiet", "--no-figures",
+                         "--set", "sim.duration=0.3", "--out", str(tmp_path / "mc"))
+    assert code == 0, err
+    notes = [ln for ln in out.splitlines() if ln.startswith("note: mc-d1 is expected to fail")]
+    assert len(notes) == 1 and "docs/montecarlo.md" in notes[0]
+    assert load_scenario("paper-rpc").expect_failure
+    child = tmp_path / "child.toml"
+    child.write_text('base = "paper-rpc"\n[control]\nfidelity = "robust"\n')
+    assert load_scenario(str(child)).expect_failure == ""  # a declaration is not inherited
+    assert load_scenario("rpc").expect_failure == ""
+
+
+def test_run_output_policy(capsys, tmp_path):
+    d = tmp_path / "r"
+    base = ["run", "hover-open-loop", "--set", "sim.duration=0.3", "--out", str(d)]
+    assert cli(capsys, *base, "--seed", "1")[0] == 0
+    first = (d / "timeseries.nc").stat().st_ino
+    assert cli(capsys, *base, "--seed", "1")[0] == 0          # the same run: replaced
+    assert (d / "timeseries.nc").stat().st_ino != first
+    code, out, err = cli(capsys, *base, "--seed", "2")       # another run: refused
+    assert code == 2 and "--force" in err and json.loads((d / "summary.json").read_text())["root_seed"] == 1
+    assert cli(capsys, *base, "--seed", "2", "--force")[0] == 0
+    assert json.loads((d / "summary.json").read_text())["root_seed"] == 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r"]
+
+
+def test_default_run_directory_has_the_seed(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert cli(capsys, "run", "hover-open-loop", "--set", "sim.duration=0.3", "--seed", "7")[0] == 0
+    assert (tmp_path / "runs" / "hover-open-loop-seed7" / "summary.json").is_file()
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == ["hover-open-loop-seed7"]
+
+
+def test_compile_notice_is_shown_once(monkeypatch, capsys):
+    import shipland.sim.engine as engine
+    from shipland import cli as cli_mod
+
+    calls = []
+
+    def fake(notify=None):
+        calls.append(1)
+        if len(calls) == 1 and notify is not None:  # cold only the first time, as the real one
+            notify()
+
+    monkeypatch.setattr(engine, "ensure_compiled", fake)
+    cli_mod.warm_kernels()
+    cli_mod.warm_kernels()
+    err = capsys.readouterr().err
+    assert err.count("compiling kernels (first use, ~30-60 s)") == 1
+    assert err.count("compiled kernels in") == 1
+
+
+def test_ctrl_c_in_montecarlo_says_how_to_resume(tmp_path):
+    import glob
+    import signal
+    import time
+
+    d = tmp_path / "mc"
+    args = [sys.executable, "-m", "shipland.cli", "montecarlo", "mc-d1", "--runs", "400",
+            "--chunk", "10", "--quiet", "--no-figures", "--set", "sim.duration=2", "--out", str(d)]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 240
+        while not glob.glob(str(d / "chunks" / "chunk-*.csv")):
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGINT)
+        err = proc.communicate(timeout=120)[1]
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, err
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("interrupted: ") and "rerun the same command to resume" in last, err
+    assert "Traceback" not in err and not (d / "summary.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mc"]  # the lock went with it

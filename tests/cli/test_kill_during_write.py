@@ -107,3 +107,67 @@ def test_sigkill_never_leaves_a_broken_result(tmp_path):
     # a later writer replaces the targets normally, stale temporary files do not interfere
     write_both(d, last_json + 1)
     assert read_json(d) == read_nc(d) == last_json + 1
+
+
+# --------------------------------------------------------------------------------------
+# `shipland run` killed while it replaces an existing result: wholly old or wholly new
+# --------------------------------------------------------------------------------------
+
+RUN = ["run", "hover-open-loop", "--set", "sim.duration=20", "--set", "sim.log_rate_hz=1000",
+       "--force"]  # a 20 MB timeseries.nc: the write takes a while
+
+
+def run_dir_seed(d):
+    """The seed of the run in ``d``, checked to be one run throughout (manifest, summary,
+    scenario, time series, and exactly the files the manifest lists)."""
+    import tomllib
+
+    manifest = json.loads((d / "manifest.json").read_text())
+    listed = set(manifest["files"]) | {"manifest.json"}
+    assert {p.name for p in d.iterdir()} == listed
+    seeds = {manifest["seed"], json.loads((d / "summary.json").read_text())["root_seed"],
+             tomllib.loads((d / "scenario.toml").read_text())["sim"]["seed"]}
+    with xr.open_dataset(d / "timeseries.nc") as ds:
+        seeds.add(int(ds.attrs["root_seed"]))
+        assert ds.sizes["time"] == 20001
+    assert len(seeds) == 1, seeds
+    return seeds.pop()
+
+
+@pytest.mark.slow
+def test_sigkill_during_run_leaves_the_old_or_the_new_result(tmp_path):
+    from shipland.cli import main
+
+    d = tmp_path / "out"
+    assert main(RUN + ["--seed", "1", "--out", str(d)]) == 0
+    assert run_dir_seed(d) == 1
+    rng = random.Random(20270117)
+    seed, kills, mid = 1, 0, 0
+    deadline = time.monotonic() + 150.0
+    while kills < 8 and time.monotonic() < deadline:
+        new = seed + 1
+        child = subprocess.Popen([sys.executable, "-m", "shipland.cli", *RUN, "--seed", str(new),
+                                  "--out", str(d)], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)
+        try:
+            # wait for the staging directory (the child is writing), then kill at random
+            t0 = time.monotonic()
+            while not list(tmp_path.glob(".out.p*.tmp")) and child.poll() is None \
+                    and time.monotonic() - t0 < 60:
+                time.sleep(0.002)
+            time.sleep(rng.uniform(0.0, 0.4))
+        finally:
+            os.kill(child.pid, signal.SIGKILL)
+            child.wait(timeout=30)
+        kills += 1
+        now = run_dir_seed(d)                         # wholly one run ...
+        assert now in (seed, new), (now, seed, new)   # ... the old one or the new one
+        mid += now == seed and child.returncode == -signal.SIGKILL
+        seed = now
+        strays = sorted(p.name for p in tmp_path.iterdir() if p.name != "out")
+        assert all(re.match(r"^\.out\.(p\d+h[0-9a-f]{6}\.[^.]+\.tmp|lock)$", s) for s in strays), strays
+    assert kills >= 3 and mid >= 1, (kills, mid)
+    # the next run removes what the killed ones left and publishes normally
+    assert main(RUN + ["--seed", "99", "--out", str(d)]) == 0
+    assert run_dir_seed(d) == 99
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]

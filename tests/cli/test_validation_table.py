@@ -229,3 +229,379 @@ def test_console_script(name, tmp_path):
     _check(proc.returncode, proc.stderr, key)
     assert proc.stdout == ""
     assert not out_dir.exists() and list(tmp_path.iterdir()) == []
+
+
+# ======================================================================================
+# Bad input beyond the field rules (issue 17): files, names, seeds, limits, outputs.
+#
+# Every case: exit code 2, one ``error:`` line per problem (each <= 300 characters), no
+# traceback, nothing written (the working directory and every input keep their content),
+# and an answer within a deadline (a hang fails the test instead of blocking the suite).
+# ======================================================================================
+
+import signal  # noqa: E402
+import socket  # noqa: E402
+import threading  # noqa: E402
+from contextlib import contextmanager  # noqa: E402
+
+LINE_MAX = 300
+DEADLINE_S = 30.0
+
+
+class Hang(BaseException):
+    """Raised by the deadline alarm (a BaseException: the CLI's handlers do not catch it)."""
+
+
+@contextmanager
+def deadline(seconds=DEADLINE_S):
+    def handler(signum, frame):
+        raise Hang(f"no answer within {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, handler)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def snapshot(root):
+    """Every path under ``root`` with its size and content (for 'nothing written')."""
+    out = {}
+    for p in sorted(Path(root).rglob("*")):
+        if p.is_symlink() or not p.exists():
+            out[str(p)] = "link"
+        elif p.is_file():
+            out[str(p)] = p.read_bytes()
+        elif p.is_dir():
+            out[str(p)] = "dir"
+        else:
+            out[str(p)] = "special"
+    return out
+
+
+def refused(capsys, argv, needles, root, problems=1, seconds=DEADLINE_S):
+    """Run ``shipland argv`` in this process and check the bad-input promise."""
+    before = snapshot(root)
+    with deadline(seconds):
+        code = main(argv)
+    out, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert code == 2, (code, err)
+    assert "Traceback" not in err + out, err
+    assert lines and all(ln.startswith("error: ") for ln in lines), err
+    assert all(len(ln) <= LINE_MAX for ln in lines), max(map(len, lines))
+    assert len(lines) == problems, err
+    for needle in ([needles] if isinstance(needles, str) else needles):
+        assert needle in err, (needle, err)
+    assert snapshot(root) == before, "something was written"
+    return err
+
+
+def _write(path, content):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    (path.write_bytes if isinstance(content, bytes) else path.write_text)(content)
+    return path
+
+
+def _deep(n, open_, close, inner="1"):
+    return f"a = {open_ * n}{inner}{close * n}\n"
+
+
+def _chain(tmp_path, n):
+    for i in range(n):
+        _write(tmp_path / f"c{i}.toml", f'base = "c{i + 1}.toml"\n' if i < n - 1 else 'name = "end"\n')
+    return "c0.toml"
+
+
+def _fake_result(d, fmt, **fields):
+    d.mkdir(parents=True)
+    (d / "manifest.json").write_text(json.dumps({"format": fmt, **fields}))
+    (d / "summary.json").write_text("{}")
+
+
+import json  # noqa: E402
+
+SHORT = ["--set", "sim.duration=0.2"]
+
+# (id) -> (setup(tmp_path) -> argv, needles, number of error lines)
+CASES = {
+    # 1. the scenario name becomes a path: a safe file name, at most 64 characters
+    "name absolute": (lambda t: ["run", str(_write(t / "a.toml", 'name = "/abs/x"\n'))], "name:", 1),
+    "name climbs out": (lambda t: ["run", str(_write(t / "a.toml", 'name = "../escaped"\n'))], "name:", 1),
+    "name empty": (lambda t: ["run", str(_write(t / "a.toml", 'name = ""\n'))], "name:", 1),
+    "name with NUL": (lambda t: ["run", str(_write(t / "a.toml", 'name = "a\\u0000b"\n'))],
+                      ["name:", "control character"], 1),
+    "name 5000 characters": (lambda t: ["run", str(_write(t / "a.toml", f'name = "{"n" * 5000}"\n'))],
+                             ["name:", "5000 characters"], 1),
+    "description with a newline": (lambda t: ["validate", "rpc", "--set", 'description="a\\nb"'],
+                                   "description:", 1),
+    # 2. seeds bounded to what netCDF (int64) and SeedSequence take
+    "seed above 2^63-1 (--seed)": (lambda t: ["run", "hover-open-loop", "--seed", str(2**63)],
+                                   ["sim.seed", "9223372036854775807"], 1),
+    "seed above 2^63-1 (file)": (lambda t: ["run", str(_write(t / "s.toml", f"[sim]\nseed = {2**64}\n"))],
+                                 "sim.seed", 1),
+    "seed as a huge float": (lambda t: ["validate", "rpc", "--set", "sim.seed=1e19"], "sim.seed", 1),
+    "montecarlo seed above 2^63-1": (lambda t: ["montecarlo", "mc-d1", "--runs", "2", "--no-figures",
+                                                "--seed", str(2**63)], "sim.seed", 1),
+    # 4. files that are not UTF-8 text
+    "byte flip": (lambda t: ["validate", str(_write(t / "f.toml", b'name = "\xff\xfe"\n'))], "not UTF-8", 1),
+    "UTF-16": (lambda t: ["run", str(_write(t / "f.toml", 'name = "x"\n'.encode("utf-16")))], "not UTF-8", 1),
+    "binary": (lambda t: ["validate", str(_write(t / "f.toml", bytes(range(256)) * 4))], "not UTF-8", 1),
+    # 5. directories, empty bases, nesting, base chains, unbounded files, FIFOs, limits, outputs
+    "directory as scenario": (lambda t: (t / "d.toml").mkdir() or ["run", str(t / "d.toml")],
+                              "is a directory", 1),
+    "empty base": (lambda t: ["validate", str(_write(t / "b.toml", 'base = ""\n'))], "base:", 1),
+    "arrays nested 3000 deep": (lambda t: ["validate", str(_write(t / "n.toml", _deep(3000, "[", "]")))],
+                                "nested", 1),
+    "inline tables nested 3000 deep": (lambda t: ["validate", str(_write(t / "n.toml", _deep(3000, "{x = ", "}")))],
+                                       "nested", 1),
+    "nested 20 deep (under the recursion limit)": (
+        lambda t: ["validate", str(_write(t / "n.toml", _deep(20, "[", "]")))], "nested deeper", 1),
+    "--set value nested 3000 deep": (lambda t: ["validate", "rpc", "--set", "control.alpha=" + "[" * 3000 + "]" * 3000],
+                                     "nested", 1),
+    "base chain of 1200 files": (lambda t: ["validate", str(t / _chain(t, 1200))], "levels of base", 1),
+    "base cycle": (lambda t: _write(t / "y.toml", 'base = "x.toml"\n') and
+                   ["validate", str(_write(t / "x.toml", 'base = "y.toml"\n'))], "cycle", 1),
+    "/dev/zero": (lambda t: ["validate", "/dev/zero"], "not a regular file", 1),
+    "FIFO named x.toml": (lambda t: os.mkfifo(t / "x.toml") or ["validate", str(t / "x.toml")],
+                          "not a regular file", 1),
+    "file over 1 MiB": (lambda t: ["validate", str(_write(t / "big.toml", "# " + "x" * (1 << 20) + "\n"))],
+                        "at most 1048576 bytes", 1),
+    "integer of 5000 digits": (lambda t: ["validate", str(_write(t / "i.toml", "[sim]\nseed = 1" + "0" * 5000 + "\n"))],
+                               "invalid TOML", 1),
+    "--set integer of 5000 digits": (lambda t: ["validate", "rpc", "--set", "sim.seed=1" + "0" * 5000], "--set", 1),
+    "--runs 10**30": (lambda t: ["montecarlo", "mc-d1", "--runs", str(10**30), "--no-figures"], "--runs", 1),
+    "--chunk 10**30": (lambda t: ["montecarlo", "mc-d1", "--runs", "2", "--chunk", str(10**30), "--no-figures"],
+                       "--chunk", 1),
+    "--scheduler-timeout 0": (lambda t: ["montecarlo", "mc-d1", "--runs", "2", "--no-figures",
+                                         "--scheduler-timeout", "0"], "--scheduler-timeout", 1),
+    "unwritable --out": (lambda t: ["run", "hover-open-loop", *SHORT, "--out", "/proc/shipland-test/x"],
+                         "cannot write", 1),
+    "--out below a file": (lambda t: ["run", "hover-open-loop", "--out", str(_write(t / "f", "x") / "sub")],
+                           "not a directory", 1),
+    # 6. error lines echo a bounded part of the value
+    "1e6-element array": (lambda t: ["validate", "rpc", "--set", "control.alpha=[" + ",".join(["1"] * 10**6) + "]"],
+                          "control.alpha", 1),
+    "5 MB string": (lambda t: ["validate", "rpc", "--set", 'control.law="' + "x" * 5_000_000 + '"'],
+                    "control.law", 1),
+    "5000-character key": (lambda t: ["validate", "rpc", "--set", "sim." + "k" * 5000 + "=1"],
+                           "unknown key", 1),
+    "200 unknown keys": (lambda t: ["validate", str(_write(t / "u.toml", "[sim]\n" + "".join(
+        f"k{i} = 1\n" for i in range(200))))], ["unknown key", "more problems"], 101),
+    # 7. outputs that hold another kind of result, or another result
+    "run over a Monte-Carlo study": (
+        lambda t: _fake_result(t / "mc", "shipland-montecarlo/2") or
+        ["run", "hover-open-loop", *SHORT, "--out", str(t / "mc")], ["montecarlo result", "--force"], 1),
+    "run over another run": (
+        lambda t: _fake_result(t / "r", "shipland-run/1", scenario_sha256="0" * 64, seed=5) or
+        ["run", "hover-open-loop", *SHORT, "--out", str(t / "r")], ["another run result", "--force"], 1),
+    "run over files that are not a result": (
+        lambda t: _write(t / "home" / "notes.txt", "mine") and
+        ["run", "hover-open-loop", *SHORT, "--out", str(t / "home"), "--force"], "not a shipland result", 1),
+    "montecarlo over a run": (
+        lambda t: _fake_result(t / "r", "shipland-run/1") or
+        ["montecarlo", "mc-d1", "--runs", "2", "--no-figures", "--out", str(t / "r")], "run result", 1),
+    # 9. base: a shipped name or a path relative to the including file, without '..'
+    "base absolute path": (lambda t: ["validate", str(_write(t / "b.toml", f'base = "{t / "x.toml"}"\n'))],
+                           "absolute", 1),
+    "base climbing out": (lambda t: _write(t / "x.toml", "") and
+                          ["validate", str(_write(t / "sub" / "b.toml", 'base = "../x.toml"\n'))], "'..'", 1),
+    "base relative to the cwd, not the file": (
+        lambda t: _write(t / "x.toml", "") and
+        ["validate", str(_write(t / "sub" / "b.toml", 'base = "x.toml"\n'))], "not found", 1),
+    "base not shipped": (lambda t: ["validate", str(_write(t / "b.toml", 'base = "landng"\n'))],
+                         "did you mean 'landing'", 1),
+    # 10. minor
+    "--out ''": (lambda t: ["run", "hover-open-loop", "--out", ""], "--out: an empty path", 1),
+    "--out .": (lambda t: ["run", "hover-open-loop", "--out", "."], "working directory", 1),
+    "montecarlo --out ''": (lambda t: ["montecarlo", "mc-d1", "--runs", "2", "--no-figures", "--out", ""],
+                            "--out", 1),
+    "report on a garbage landings.csv": (
+        lambda t: _write(t / "mc" / "landings.csv", "garbage\nmore garbage\n") and ["report", str(t / "mc")],
+        "not a landings.csv", 1),
+    "animate on a corrupt timeseries.nc": (
+        lambda t: _write(t / "r" / "timeseries.nc", b"CDF\x01" + bytes(200)) and ["animate", str(t / "r")],
+        "timeseries.nc': not a", 1),
+    "report on a corrupt timeseries.nc": (
+        lambda t: _write(t / "r" / "timeseries.nc", b"\x89HDF\r\n\x1a\n" + bytes(100)) and ["report", str(t / "r")],
+        "not a readable netCDF", 1),
+    "animate --out ''": (lambda t: _write(t / "r" / "timeseries.nc", b"x") and ["animate", str(t / "r"), "--out", ""],
+                         "--out", 1),
+}
+NEEDS = {"report on a garbage landings.csv": "plotly", "report on a corrupt timeseries.nc": "plotly",
+         "animate on a corrupt timeseries.nc": "matplotlib", "animate --out ''": "matplotlib",
+         "unwritable --out": "/proc"}
+
+
+@pytest.mark.parametrize("case", list(CASES), ids=list(CASES))
+def test_bad_input_refused(case, tmp_path, monkeypatch, capsys):
+    if NEEDS.get(case) == "/proc":
+        if not os.path.isdir("/proc/self"):
+            pytest.skip("needs Linux /proc (a directory nobody, root included, can write in)")
+    elif case in NEEDS:
+        pytest.importorskip(NEEDS[case])
+    monkeypatch.chdir(tmp_path)
+    setup, needles, problems = CASES[case]
+    argv = setup(tmp_path)
+    refused(capsys, argv, needles, tmp_path, problems)
+
+
+def _silent_server():
+    """A TCP server that accepts connections and never answers."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(16)
+    conns = []
+
+    def loop():
+        while True:
+            try:
+                conns.append(srv.accept()[0])
+            except OSError:
+                return
+
+    threading.Thread(target=loop, daemon=True).start()
+    return srv, conns
+
+
+@pytest.mark.parametrize("kind", ["silent", "refused"])
+def test_scheduler_that_never_answers_times_out(kind, tmp_path, monkeypatch, capsys):
+    """3. --scheduler tcp://...: a connect timeout, and nothing written before it answers."""
+    pytest.importorskip("distributed")
+    monkeypatch.chdir(tmp_path)
+    if kind == "silent":
+        srv, conns = _silent_server()
+        address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    else:
+        probe = socket.socket()
+        probe.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{probe.getsockname()[1]}"  # bound, not listening: refused
+    try:
+        t0 = time.monotonic()
+        err = refused(capsys, ["montecarlo", "mc-d1", "--runs", "4", "--quiet", "--no-figures",
+                               "--scheduler", address, "--scheduler-timeout", "2",
+                               "--out", str(tmp_path / "study")],
+                      ["scheduler:", "nothing was written"], tmp_path, seconds=30)
+        assert time.monotonic() - t0 < 20, err
+        if kind == "silent":
+            assert conns, "the client never reached the server"
+    finally:
+        (srv if kind == "silent" else probe).close()
+    assert not (tmp_path / "study").exists()
+
+
+import time  # noqa: E402
+
+
+# --------------------------------------------------------------------------------------
+# property-based: any TOML value at any key, any bytes as a file (hypothesis, derandomized)
+# --------------------------------------------------------------------------------------
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from shipland.config.schema import _toml_value, iter_fields  # noqa: E402
+from shipland.config.scenario import Scenario  # noqa: E402
+
+KEYS = [k for k, _, _ in iter_fields(Scenario)]
+PROPERTY = settings(max_examples=60, deadline=None, derandomize=True,
+                    suppress_health_check=[HealthCheck.function_scoped_fixture,
+                                           HealthCheck.too_slow])
+
+scalars = st.one_of(
+    st.booleans(),
+    st.integers(min_value=-(2**70), max_value=2**70),
+    st.sampled_from([0, 1, -1, 2**63 - 1, 2**63, 10**400]),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=30),
+    st.text(alphabet=st.characters(min_codepoint=0, max_codepoint=0x1F), max_size=5),
+    st.sampled_from(["never", "fixed-time", "custom", "2", "", "paper"]),
+)
+values = st.recursive(scalars, lambda inner: st.one_of(
+    st.lists(inner, max_size=9), st.dictionaries(st.from_regex(r"[a-z_]{1,8}", fullmatch=True),
+                                                 inner, max_size=3)), max_leaves=12)
+
+
+def toml_literal(v):
+    """A TOML value literal (inline tables for dicts)."""
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {toml_literal(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, list):
+        return "[" + ", ".join(toml_literal(x) for x in v) + "]"
+    if isinstance(v, float) and v != v:
+        return "nan"
+    return _toml_value(v)
+
+
+def _promise(code, out, err):
+    assert code in (0, 2), (code, err)
+    assert "Traceback" not in err + out
+    if code == 2:
+        lines = err.splitlines()
+        assert lines and all(ln.startswith("error: ") and len(ln) <= LINE_MAX for ln in lines), err
+    else:
+        assert out.startswith("ok: "), out
+
+
+keys = st.one_of(st.sampled_from(KEYS), st.from_regex(r"[a-z_]{1,12}(\.[a-z_0-9]{1,12}){0,2}",
+                                                      fullmatch=True))
+
+
+@PROPERTY
+@given(pairs=st.lists(st.tuples(keys, values), min_size=1, max_size=4))
+def test_any_toml_value_at_any_key(pairs, tmp_path_factory, capsys):
+    """``validate`` with --set overrides and with the same values in a file: exit 0 or 2,
+    bounded error lines, never a traceback or an internal error; a refused ``run`` writes
+    nothing."""
+    d = tmp_path_factory.mktemp("prop")
+    argv = []
+    for k, v in pairs:
+        argv += ["--set", f"{k}={toml_literal(v)}"]
+    with deadline():
+        code = main(["validate", "rpc", *argv])
+    _promise(code, *capsys.readouterr())
+    body = "".join(f"{k.rsplit('.', 1)[-1]} = {toml_literal(v)}\n" for k, v in pairs
+                   if "." not in k)
+    tables = {}
+    for k, v in pairs:
+        if "." in k:
+            sec, key = k.rsplit(".", 1)
+            tables.setdefault(sec, []).append(f"{key} = {toml_literal(v)}")
+    text = 'base = "rpc"\n' + body + "".join(f"[{s}]\n" + "\n".join(ls) + "\n" for s, ls in tables.items())
+    f = _write(d / "p.toml", text)
+    with deadline():
+        code = main(["validate", str(f)])
+    out, err = capsys.readouterr()
+    _promise(code, out, err)
+    if code == 2:
+        before = snapshot(d)
+        with deadline():
+            assert main(["run", str(f), "--out", str(d / "out")]) == 2
+        capsys.readouterr()
+        assert snapshot(d) == before
+
+
+@PROPERTY
+@given(data=st.one_of(st.binary(max_size=300),
+                      st.text(max_size=200).map(lambda s: s.encode("utf-8")),
+                      st.text(max_size=100).map(lambda s: s.encode("utf-16")),
+                      st.sampled_from([b"", b"\xef\xbb\xbf", b"[sim]\nduration = 1e400\n",
+                                       b"base = 'rpc'\n[sim]\nseed = 99999999999999999999\n",
+                                       b"name = '\\u0000'\n", b'a = """' + b"x" * 50])))
+def test_any_bytes_as_a_scenario_file(data, tmp_path_factory, capsys):
+    """Any bytes as a scenario file: exit 0 or 2 with bounded error lines; a refused file
+    writes nothing under ``run`` either."""
+    d = tmp_path_factory.mktemp("bytes")
+    f = _write(d / "x.toml", data)
+    with deadline():
+        code = main(["validate", str(f)])
+    out, err = capsys.readouterr()
+    _promise(code, out, err)
+    if code == 2:
+        before = snapshot(d)
+        with deadline():
+            assert main(["run", str(f), "--out", str(d / "out")]) == 2
+        capsys.readouterr()
+        assert snapshot(d) == before

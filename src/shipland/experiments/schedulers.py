@@ -9,6 +9,7 @@ seconds and leaves no files (docs/reliability.md). Every dask-backed command tak
 ``SchedulerTimeoutOpt``).
 """
 
+import contextlib
 import re
 import threading
 from contextlib import contextmanager
@@ -55,15 +56,30 @@ def _connect(address, timeout):
 
     box = {}
 
+    class _Client(Client):
+        def __init__(self, *args, **kwargs):
+            box["obj"] = self  # kept, to be disarmed if the connection fails
+            super().__init__(*args, **kwargs)
+
     def target():
         try:
-            box["client"] = Client(address, timeout=timeout, set_as_default=False)
+            box["client"] = _Client(address, timeout=timeout, set_as_default=False)
         except BaseException as e:  # noqa: BLE001 - reported below
             box["error"] = e
+
+    def disarm():
+        """A half-made Client would try to close (20 s, then a traceback) when collected."""
+        obj = box.get("obj")
+        if obj is not None:
+            obj.status = "closed"
+            with contextlib.suppress(Exception):
+                obj._loop_runner.stop()
 
     t = threading.Thread(target=target, name="shipland-dask-connect", daemon=True)
     t.start()
     t.join(timeout + 2.0)
+    if t.is_alive() or "error" in box:
+        disarm()
     if t.is_alive():
         raise SchedulerError([f"scheduler: {short(address, 100)} did not answer within "
                               f"{timeout:g} s (--scheduler-timeout); nothing was written"])
