@@ -298,3 +298,21 @@ def test_ctrl_c_in_montecarlo_says_how_to_resume(tmp_path):
     assert last.startswith("interrupted: ") and "rerun the same command to resume" in last, err
     assert "Traceback" not in err and not (d / "summary.json").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mc"]  # the lock went with it
+
+
+def test_rerun_of_a_study_removes_stale_temporaries(capsys, tmp_path):
+    pytest.importorskip("matplotlib")
+    from shipland.sim import io
+
+    d = tmp_path / "mc"
+    args = ["montecarlo", "mc-d1", "--runs", "2", "--quiet", "--set", "sim.duration=0.3",
+            "--out", str(d)]
+    assert cli(capsys, *args)[0] == 0
+    legacy = d / ".landing_points.png.a1b2c3d4.tmp"          # what older versions left
+    tagged = d / f".timeseries.nc.p999999999h{io._HOST}.abcdefgh.tmp"
+    chunk_tmp = d / "chunks" / ".chunk-0-2.csv.zzzzzzzz.tmp"
+    for p in (legacy, tagged, chunk_tmp):
+        p.write_bytes(b"x" * 1000)
+    assert cli(capsys, *args)[0] == 0                         # resumes: nothing to compute
+    assert not list(d.rglob("*.tmp"))
+    assert json.loads((d / "summary.json").read_text())["timing"]["runs_reused"] == 2

@@ -1,5 +1,9 @@
 """A cold kernel cache: the process that compiles runs the same code as every later process
-(``shipland.sim.engine.ensure_compiled``): results agree bit for bit across processes."""
+(``shipland.sim.engine.ensure_compiled``): results agree bit for bit across processes.
+
+The cold process is the command line, which also shows the one-time compile notice
+("compiling kernels (first use, ~30-60 s)") exactly once; a warm one shows none.
+"""
 
 import os
 import subprocess
@@ -15,15 +19,30 @@ from shipland.sim.simulate import simulate
 r = simulate(load_scenario("rpc", ["turbulence.enabled=false", "sim.duration=6"]), threads=1)
 np.save(sys.argv[1], r.logs[0])
 """
+CLI = [sys.executable, "-m", "shipland.cli", "run", "rpc", "--set", "turbulence.enabled=false",
+       "--set", "sim.duration=6"]
+NOTICE = "compiling kernels (first use, ~30-60 s)"
 
 
 @pytest.mark.slow
 def test_first_process_runs_the_cached_code(tmp_path):
+    xr = pytest.importorskip("xarray")
+    from shipland.core import layout as L
+
     env = {k: v for k, v in os.environ.items() if k not in ("SHIPLAND_WARM_CHILD",)}
     env["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")  # cold
-    for name in ("cold", "warm"):
-        subprocess.run([sys.executable, "-c", CODE, str(tmp_path / f"{name}.npy")], env=env,
-                       check=True, timeout=900)
-    a, b = np.load(tmp_path / "cold.npy"), np.load(tmp_path / "warm.npy")
-    np.testing.assert_array_equal(a, b)
+    cold = subprocess.run(CLI + ["--out", str(tmp_path / "cold")], env=env, capture_output=True,
+                          text=True, timeout=900)
+    assert cold.returncode == 0, cold.stderr
+    assert cold.stderr.count(NOTICE) == 1, cold.stderr
+    subprocess.run([sys.executable, "-c", CODE, str(tmp_path / "warm.npy")], env=env,
+                   check=True, timeout=900)
+    warm_cli = subprocess.run(CLI + ["--out", str(tmp_path / "warm_cli")], env=env,
+                              capture_output=True, text=True, timeout=900)
+    assert warm_cli.returncode == 0 and NOTICE not in warm_cli.stderr, warm_cli.stderr
+    b = np.load(tmp_path / "warm.npy")
+    with xr.open_dataset(tmp_path / "cold" / "timeseries.nc") as ds:
+        a = np.stack([ds[name].values[0] for name in L.LOG_NAMES[1:]], axis=1)
+        np.testing.assert_allclose(ds["time"].values, b[:, 0], rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(a, b[:, 1:])
     assert list((tmp_path / "cache").rglob(".shipland-kernels-compiled"))

@@ -12,9 +12,22 @@ from shipland.config.schema import iter_fields, rule_text
 
 HEADER = """# Scenario keys
 
-A scenario is a TOML file; every key is optional and defaults to the value below (the
-paper's, or the documented choice where the paper is silent; docs/deviations.md).
-`base = "name"` inherits a shipped scenario first. Override any key on the command line
+A scenario is a TOML file (UTF-8, at most 1 MiB, tables and arrays nested at most 16
+deep); every key is optional and defaults to the value below (the paper's, or the
+documented choice where the paper is silent; docs/deviations.md).
+
+`base = ...` inherits another scenario first, by one rule: either a **shipped scenario
+name** (`base = "landing"`, see `shipland list`) or a **path ending in `.toml`, relative to
+the directory of the file that contains the `base` line** (`base = "common/sea6.toml"`),
+without `..` and not absolute; anything else is refused, as are cycles and chains of more
+than 16 files. A shipped scenario inherits shipped scenarios only. The inheriting file's
+own keys win; `name` and `expect_failure` are never inherited (a file without `name` is
+named after the file).
+
+`name` becomes a directory name (`runs/<name>-seed<S>`), so it is 1 to 64 letters,
+digits, `.`, `_` or `-`, starting with a letter or digit. `sim.seed` is 0 .. 2^63 - 1
+(what netCDF stores and numpy's `SeedSequence` takes). `faults.start` may be written
+`"never"` (the default; `shipland show` writes it so). Override any key on the command line
 with `--set dotted.key=value` (the value is parsed as TOML: `--set sim.duration=30`,
 `--set 'control.alpha=[0.02, 1.3, 0.5, 3, 2.5, 3, 2.5, 3]'`, `--set control.law='"finite-time"'`
 or simply `--set control.law=finite-time`).

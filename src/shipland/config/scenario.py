@@ -283,7 +283,7 @@ class Scenario:
     description: str = spec("", "", "one-line description")
     expect_failure: str = spec("", "", "non-empty: the scenario's literal conditions are expected "
                                "to fail; this note (why, and where the docs explain it) is printed "
-                               "before it runs", max_len=300)
+                               "with its results; not inherited", max_len=300)
     sim: SimSpec = section(SimSpec)
     helicopter: HelicopterSpec = section(HelicopterSpec)
     ship: ShipSpec = section(ShipSpec)
