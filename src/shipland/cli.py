@@ -38,7 +38,6 @@ from typing import Annotated, Optional
 
 import typer
 
-from shipland import __version__
 from shipland.config.schema import ScenarioError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -68,7 +67,9 @@ app = typer.Typer(
 
 def _version(value: bool):
     if value:
-        typer.echo(f"shipland {__version__}")
+        from shipland.sim.result import package_version
+
+        typer.echo(f"shipland {package_version()}")
         raise typer.Exit()
 
 

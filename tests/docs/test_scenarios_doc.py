@@ -12,10 +12,11 @@ DOC = Path(__file__).resolve().parents[2] / "docs" / "scenarios.md"
 
 def test_every_key_documented_and_every_documented_key_exists():
     documented = set(re.findall(r"^\| `([a-z_0-9.A-Z]+)` \|", DOC.read_text(), re.M))
-    documented = {k for k in documented if "." in k or k in ("name", "description")}
+    top = {key for key, _, _ in iter_fields(Scenario) if "." not in key}
+    documented = {k for k in documented if "." in k or k in top}
     existing = {key for key, _, _ in iter_fields(Scenario)}
     assert existing - documented == set(), "undocumented keys"
-    assert documented - existing - {"name", "description"} <= set(_scenario_names()), "stale keys"
+    assert documented - existing - top <= set(_scenario_names()), "stale keys"
 
 
 def _scenario_names():

@@ -58,8 +58,9 @@ import numpy as np
 
 from shipland.config.schema import ScenarioError, short
 from shipland.core import layout as L
-from shipland.experiments.schedulers import (DEFAULT_CONNECT_TIMEOUT, SchedulerError,
-                                             open_scheduler, parse_scheduler, timeout_errors)
+from shipland.experiments.schedulers import (DEFAULT_CONNECT_TIMEOUT, SchedulerError,  # noqa: F401
+                                             dask_client, open_scheduler, parse_scheduler,
+                                             timeout_errors)
 from shipland.sim.realize import DRAW_NAMES
 
 FORMAT = "shipland-montecarlo/2"

@@ -92,13 +92,11 @@ def _connect(address, timeout):
 
 
 @contextmanager
-def open_scheduler(spec, connect_timeout=DEFAULT_CONNECT_TIMEOUT):
-    """Yield a connected ``distributed.Client`` for ``spec`` (``None`` for threads); closes
-    it (and a LocalCluster it started) at the end."""
-    kind, value = parse_scheduler(spec)
-    if kind == "threads":
-        yield None
-        return
+def dask_client(kind, value, connect_timeout=DEFAULT_CONNECT_TIMEOUT):
+    """A ``distributed.Client`` for a parsed scheduler (``parse_scheduler``): ("local", K) a
+    LocalCluster of K single-threaded worker processes, ("address", URL) a running
+    scheduler connected within ``connect_timeout`` s; closed (and the cluster shut down)
+    on exit. :class:`SchedulerError` if dask is missing or the scheduler does not answer."""
     from shipland.sim.extras import MissingExtraError, require
 
     try:
@@ -125,5 +123,17 @@ def open_scheduler(spec, connect_timeout=DEFAULT_CONNECT_TIMEOUT):
             cluster.close()
 
 
+@contextmanager
+def open_scheduler(spec, connect_timeout=DEFAULT_CONNECT_TIMEOUT):
+    """Yield a connected ``distributed.Client`` for ``spec`` (``None`` for threads); closes
+    it (and a LocalCluster it started) at the end."""
+    kind, value = parse_scheduler(spec)
+    if kind == "threads":
+        yield None
+        return
+    with dask_client(kind, value, connect_timeout) as client:
+        yield client
+
+
 __all__ = ["DEFAULT_CONNECT_TIMEOUT", "SchedulerError", "parse_scheduler", "open_scheduler",
-           "timeout_errors"]
+           "dask_client", "timeout_errors"]

@@ -68,6 +68,16 @@ _CHANNELS = (
 )
 
 
+def package_version():
+    """The installed shipland version (``"unknown"`` when run from a bare source tree)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("shipland")
+    except PackageNotFoundError:
+        return "unknown"
+
+
 def variable_attrs(name):
     """CF attributes (``units``, ``long_name``) of a ``timeseries.nc`` variable; a name
     nobody described yet gets ``long_name`` = its name and no units (tests list them)."""
@@ -187,8 +197,7 @@ class SimResult:
         import datetime
         import hashlib
 
-        from shipland import __version__
-
+        ver = package_version()
         sc = self.scenario
         toml = sc.to_toml()
         sha = hashlib.sha256(toml.encode()).hexdigest()
@@ -197,10 +206,10 @@ class SimResult:
             "Conventions": CONVENTIONS,
             "title": f"shipland simulation of scenario {sc.name!r}: helicopter landing on a "
                      f"moving ship deck",
-            "source": f"shipland {__version__}, scenario {sc.name!r} (resolved TOML in the "
+            "source": f"shipland {ver}, scenario {sc.name!r} (resolved TOML in the "
                       f"attribute scenario_toml, sha256 {sha}), root seed {int(self.root_seed)}, "
                       f"runs {int(self.runs[0])}..{int(self.runs[-1])}" if len(self.runs) else "",
-            "history": f"{stamp} shipland {__version__}: simulate(scenario {sc.name!r}, root "
+            "history": f"{stamp} shipland {ver}: simulate(scenario {sc.name!r}, root "
                        f"seed {int(self.root_seed)})",
             "references": f'"{PAPER_TITLE}" (the paper shipland implements); docs/corrections.md',
             "scenario": sc.name, "root_seed": np.int64(self.root_seed), "scenario_toml": toml,
