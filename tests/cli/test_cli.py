@@ -316,3 +316,10 @@ def test_rerun_of_a_study_removes_stale_temporaries(capsys, tmp_path):
     assert cli(capsys, *args)[0] == 0                         # resumes: nothing to compute
     assert not list(d.rglob("*.tmp"))
     assert json.loads((d / "summary.json").read_text())["timing"]["runs_reused"] == 2
+
+
+def test_a_file_without_a_name_is_named_after_it(tmp_path, capsys):
+    f = tmp_path / "my first scenario.toml"
+    f.write_text('base = "rpc"\n')
+    code, out, err = cli(capsys, "validate", str(f))
+    assert code == 0 and out.strip() == "ok: my-first-scenario", err

@@ -20,10 +20,11 @@ class FakeResult:
         for a in "xyz":
             self.data[f"xi_1_{a}"] = t * 2
             self.data[f"xi_2_{a}"] = t
-        self.data["d_f_x"] = self.data["d_f_y"] = np.full(n, 0.5)   # identical constants
-        self.data["d_f_z"] = np.full(n, 0.2)
+        self.data["d_f_x"] = np.full(n, 0.46)   # two constants 0.09 N apart on a 20 N panel
+        self.data["d_f_y"] = np.full(n, 0.55)
+        self.data["d_f_z"] = 10 * np.sin(6 * t)
         for a in "xyz":
-            self.data[f"d_tau_{a}"] = np.full(n, 0.1)
+            self.data[f"d_tau_{a}"] = np.full(n, 0.1)  # identical
 
     def series(self, name, run=0):
         return self.data[name]
@@ -44,11 +45,14 @@ def test_fig4_and_fig6_have_titles(captured, tmp_path):
     assert f6._suptitle is not None and f6._suptitle.get_text() == "Fig. 6: y"
 
 
-def test_identical_lines_are_drawn_once_and_named_together(captured, tmp_path):
+def test_no_line_hides_another(captured, tmp_path):
+    """Fig. 12a: two nearly equal constant forces are told apart (value in the label,
+    another dash pattern); identical torques are drawn once and named together."""
     F.fig_wind(FakeResult(), tmp_path / "w", title="t")
     ax_force, ax_torque = captured[0].axes[:2]
-    labels = [ln.get_label() for ln in ax_force.get_lines()]
-    assert labels == ["$d_{f,x}$ = $d_{f,y}$", "$d_{f,z}$"]
+    lines = ax_force.get_lines()
+    assert [ln.get_label() for ln in lines] == ["$d_{f,x}$ (0.46 N)", "$d_{f,y}$ (0.55 N)", "$d_{f,z}$"]
+    assert lines[0].get_linestyle() != lines[1].get_linestyle()
     assert [ln.get_label() for ln in ax_torque.get_lines()] == [
         "$d_{\\tau,x}$ = $d_{\\tau,y}$ = $d_{\\tau,z}$"]
     assert F.distinct_series([("a", [1, 2]), ("b", [1, 3])])[1][0] == "b"

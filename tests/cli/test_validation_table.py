@@ -430,6 +430,26 @@ CASES = {
     "animate --out ''": (lambda t: _write(t / "r" / "timeseries.nc", b"x") and ["animate", str(t / "r"), "--out", ""],
                          "--out", 1),
 }
+_HELD = []
+
+
+def _held_lock(d):
+    """Another shipland process writing ``d``: its lock, held for the test."""
+    from shipland.sim.io import DirLock
+
+    _HELD.append(DirLock(d).acquire())
+    return d
+
+
+CASES.update({
+    # 7. two commands sharing one output: the second is refused at once
+    "two runs sharing one --out": (
+        lambda t: ["run", "hover-open-loop", *SHORT, "--out", str(_held_lock(t / "shared"))],
+        "another shipland command is writing", 1),
+    "montecarlo into a directory a run is writing": (
+        lambda t: ["montecarlo", "mc-d1", "--runs", "2", "--no-figures", "--quiet",
+                   "--out", str(_held_lock(t / "shared"))], "another shipland command is writing", 1),
+})
 NEEDS = {"report on a garbage landings.csv": "plotly", "report on a corrupt timeseries.nc": "plotly",
          "animate on a corrupt timeseries.nc": "matplotlib", "animate --out ''": "matplotlib",
          "unwritable --out": "/proc"}
@@ -444,8 +464,12 @@ def test_bad_input_refused(case, tmp_path, monkeypatch, capsys):
         pytest.importorskip(NEEDS[case])
     monkeypatch.chdir(tmp_path)
     setup, needles, problems = CASES[case]
-    argv = setup(tmp_path)
-    refused(capsys, argv, needles, tmp_path, problems)
+    try:
+        argv = setup(tmp_path)
+        refused(capsys, argv, needles, tmp_path, problems)
+    finally:
+        while _HELD:
+            _HELD.pop().release()
 
 
 def _silent_server():

@@ -25,10 +25,29 @@ def distinct_series(series):
     return [(" = ".join(labels), y, len(labels)) for labels, y in groups]
 
 
-def plot_distinct(ax, t, series, **kw):
-    """``ax.plot`` of each distinct series once, labelled with every name it stands for."""
-    for label, y, n in distinct_series(series):
-        ax.plot(t, y, label=label, **({"lw": 2.0} if n > 1 else {}), **kw)
+DASHES = ("-", "--", ":", "-.")
+
+
+def plot_distinct(ax, t, series, unit="", **kw):
+    """Draw each distinct series once, labelled with every name it stands for, so no curve
+    hides behind another: identical series are merged (``distinct_series``); a series that
+    is flat at the panel's scale (its range below 2 % of the panel's) gets its value in the
+    label, and flat series lying on top of each other get different dash patterns."""
+    groups = distinct_series(series)
+    finite = [np.asarray(y, dtype=float)[np.isfinite(np.asarray(y, dtype=float))] for _, y, _ in groups]
+    pooled = np.concatenate(finite) if finite else np.zeros(0)
+    span = float(np.ptp(pooled)) if pooled.size else 0.0
+    flat_levels = []
+    for (label, y, n), f in zip(groups, finite):
+        style, width = "-", (2.0 if n > 1 else None)
+        if span > 0 and f.size and float(np.ptp(f)) <= 0.02 * span:
+            level = float(f.mean())
+            label = f"{label} ({level:.3g}{(' ' + unit) if unit else ''})"
+            k = sum(abs(level - other) <= 0.02 * span for other in flat_levels)
+            style = DASHES[k % len(DASHES)]
+            width = 2.0 if k == 0 else 1.4
+            flat_levels.append(level)
+        ax.plot(t, y, label=label, linestyle=style, **({"lw": width} if width else {}), **kw)
 
 
 def fig4_trajectories(result, path, run=0, title="Fig. 4: trajectories of the helicopter and the ship"):
@@ -68,8 +87,9 @@ def fig_wind(result, path, run=0, title=None):
     """Fig. 7 / 12: external disturbances (forces [N], torques [N m])."""
     t = result.series("t", run)
     fig, axs = figure(2, 1, width=6.5)
-    plot_distinct(axs[0, 0], t, [(f"$d_{{f,{a}}}$", result.series(f"d_f_{a}", run)) for a in AX])
-    plot_distinct(axs[1, 0], t, [(f"$d_{{\\tau,{a}}}$", result.series(f"d_tau_{a}", run)) for a in AX])
+    plot_distinct(axs[0, 0], t, [(f"$d_{{f,{a}}}$", result.series(f"d_f_{a}", run)) for a in AX], "N")
+    plot_distinct(axs[1, 0], t, [(f"$d_{{\\tau,{a}}}$", result.series(f"d_tau_{a}", run)) for a in AX],
+                  "N m")
     axs[0, 0].set_ylabel("force [N]")
     axs[1, 0].set_ylabel("torque [N m]")
     axs[1, 0].set_xlabel("t [s]")
