@@ -133,7 +133,7 @@ def out_dir_for(out, kind, name=None, seed=None, **parts):
 def require_extras(*extras, command=None):
     """Refuse (exit 2, one line per missing extra naming it) before any work if an optional
     extra this command needs is not installed."""
-    from shipland.sim.extras import EXTRAS, missing
+    from shipland.config.extras import EXTRAS, missing
 
     what = f"{command} needs" if command else "needs"
     errors = []

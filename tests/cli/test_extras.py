@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from shipland.sim import extras
+from shipland.config import extras
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -20,7 +20,7 @@ def test_pyproject_extras_match_the_table():
     opt = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
     assert set(extras.EXTRAS) <= set(opt), "every checked extra is installable"
     names = {e for e in opt if e not in ("all", "test")}
-    assert names == set(extras.EXTRAS), "every extra is in shipland.sim.extras.EXTRAS"
+    assert names == set(extras.EXTRAS), "every extra is in shipland.config.extras.EXTRAS"
     everything = set(opt["all"])
     for e in names:
         assert set(opt[e]) <= everything, f"[all] lacks what [{e}] installs"

@@ -97,7 +97,7 @@ def dask_client(kind, value, connect_timeout=DEFAULT_CONNECT_TIMEOUT):
     LocalCluster of K single-threaded worker processes, ("address", URL) a running
     scheduler connected within ``connect_timeout`` s; closed (and the cluster shut down)
     on exit. :class:`SchedulerError` if dask is missing or the scheduler does not answer."""
-    from shipland.sim.extras import MissingExtraError, require
+    from shipland.config.extras import MissingExtraError, require
 
     try:
         require("dask")

@@ -154,7 +154,7 @@ def animate(result_dir_or_dataset, out=None, run=0, fps=20, stride=None, max_fra
         other value is labelled "exaggerated" in every frame).
     hold_s : how long the last frame stays.
     """
-    from shipland.sim.extras import require
+    from shipland.config.extras import require
 
     require("plot")
     from matplotlib.backends.backend_agg import FigureCanvasAgg

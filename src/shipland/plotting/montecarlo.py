@@ -30,7 +30,7 @@ def plot_landing_points(conditions, path, title=None, circles=CIRCLES, formats=(
         returns the first file.
     circles : (radius [m], colour, label) circles centred on the deck target.
     """
-    from shipland.sim.extras import require
+    from shipland.config.extras import require
 
     require("plot")
     from matplotlib.backends.backend_agg import FigureCanvasAgg

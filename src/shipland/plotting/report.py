@@ -54,7 +54,7 @@ table.kv td.v { font-family: ui-monospace, Menlo, Consolas, monospace; }
 
 
 def _require_plotly():
-    from shipland.sim.extras import require
+    from shipland.config.extras import require
 
     require("report")
 

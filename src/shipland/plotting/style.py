@@ -19,7 +19,7 @@ RC = {
 
 def figure(nrows=1, ncols=1, width=7.0, height=None, **kw):
     """A matplotlib figure in the package style (Agg backend, no display needed)."""
-    from shipland.sim.extras import require
+    from shipland.config.extras import require
 
     require("plot")
     import matplotlib
