@@ -46,7 +46,6 @@ import hashlib
 import io
 import json
 import math
-import os
 import re
 import sys
 import time
