@@ -140,7 +140,7 @@ def require_extras(*extras, command=None):
     for extra in extras:
         gone = missing(extra)
         if gone:
-            errors.append(f"{what} {' and '.join(gone)} ({EXTRAS[extra][1]}): "
+            errors.append(f"{what} {' and '.join(gone)} for {EXTRAS[extra][1]}: "
                           f"pip install 'shipland[{extra}]' (or 'shipland[all]')")
     if errors:
         raise CliError(errors)
@@ -179,7 +179,7 @@ class _Spinner:
         self.done.set()
         if self.thread is not None:
             self.thread.join()
-            print("\r", end="", file=self.stream)
+            print("\r\033[K", end="", file=self.stream)  # clear the spinner line
         print(f"compiled kernels in {time.monotonic() - self.t0:.0f} s (cached for later runs)",
               file=self.stream, flush=True)
         self.t0 = None

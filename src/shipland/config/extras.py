@@ -11,9 +11,9 @@ import importlib.util
 
 #: extra -> (import names it provides, what it is for)
 EXTRAS = {
-    "plot": (("matplotlib", "PIL"), "figures and GIFs (matplotlib, Pillow)"),
-    "report": (("plotly",), "the interactive HTML report (plotly)"),
-    "dask": (("distributed",), "dask schedulers (--scheduler local:K or tcp://...)"),
+    "plot": (("matplotlib", "PIL"), "figures and GIFs"),
+    "report": (("plotly",), "the interactive HTML report"),
+    "dask": (("distributed",), "a dask scheduler"),
     "rl": (("gymnasium",), "the Gymnasium environment shipland.envs"),
 }
 
