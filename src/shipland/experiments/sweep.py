@@ -124,35 +124,53 @@ def sweep_csv(grid, rows):
 
 
 def run_sweep(source, grid, n_runs, root_seed, out_dir, base_sets=(), chunk=64, scheduler=None,
-              progress=True):
-    """Run (or resume) the sweep; returns the sweep.csv rows (dicts)."""
-    from shipland.sim.io import atomic_write_text, write_json
+              progress=True, connect_timeout=10.0):
+    """Run (or resume) the sweep; returns the sweep.csv rows (dicts). The directory is
+    locked for the whole sweep (a second writer is refused, ``OutputError``)."""
+    from shipland.experiments.montecarlo import argument_errors
+    from shipland.sim.io import DirLock, atomic_write_text, write_json
 
     scenarios = cell_scenarios(source, grid, base_sets)
+    errors = argument_errors(n_runs, root_seed, chunk, scheduler, connect_timeout=connect_timeout)
+    if errors:
+        raise SweepError(errors)
     out = Path(out_dir)
     base = load_scenario(source, list(base_sets)) if not isinstance(source, Scenario) else source
     digest = hashlib.sha256(replace(base, sim=replace(base.sim, seed=0)).to_toml().encode()).hexdigest()
     manifest = {"format": FORMAT, "scenario": base.name, "scenario_sha256": digest,
                 "grid": [[k, v] for k, v in grid], "n_runs": int(n_runs), "seed": int(root_seed)}
     mpath = out / "sweep.json"
-    if mpath.exists():
-        old = json.loads(mpath.read_text())
-        if old != json.loads(json.dumps(manifest)):
-            raise SweepError([f"{out} holds a sweep with other arguments (grid, runs, seed or "
-                              f"scenario); refusing to mix them: choose another --out"])
-    elif out.exists() and any(out.iterdir()):
-        raise SweepError([f"{out} is not empty and holds no sweep.json; choose another --out"])
-    out.mkdir(parents=True, exist_ok=True)
-    write_json(mpath, manifest)
-    rows = []
-    for i, (cell, sc) in enumerate(zip(cells(grid), scenarios)):
-        if progress:
-            import sys
 
-            print(f"sweep: cell {i + 1}/{len(scenarios)}: "
-                  + ", ".join(f"{k}={v!r}" for k, v in cell.items()), file=sys.stderr, flush=True)
-        s = run_montecarlo(sc, n_runs, root_seed, out / "cells" / f"cell-{i:03d}", chunk=chunk,
-                           scheduler=scheduler, progress=progress)
-        rows.append(_row(cell, s))
-    atomic_write_text(out / "sweep.csv", sweep_csv(grid, rows))
+    def refuse():
+        if mpath.exists():
+            old = json.loads(mpath.read_text())
+            if old != json.loads(json.dumps(manifest)):
+                raise SweepError([f"{out} holds a sweep with other arguments (grid, runs, seed or "
+                                  f"scenario); refusing to mix them: choose another --out"])
+        elif out.exists() and any(p.name != ".lock" for p in out.iterdir()):
+            raise SweepError([f"{out} is not empty and holds no sweep.json; choose another --out"])
+
+    refuse()  # before anything is written
+    out.parent.mkdir(parents=True, exist_ok=True)
+    lock = DirLock(out)
+    lock.acquire()
+    try:
+        refuse()  # again, under the lock
+        out.mkdir(parents=True, exist_ok=True)
+        write_json(mpath, manifest)
+        rows = []
+        for i, (cell, sc) in enumerate(zip(cells(grid), scenarios)):
+            if progress:
+                import sys
+
+                print(f"sweep: cell {i + 1}/{len(scenarios)}: "
+                      + ", ".join(f"{k}={v!r}" for k, v in cell.items()), file=sys.stderr,
+                      flush=True)
+            s = run_montecarlo(sc, n_runs, root_seed, out / "cells" / f"cell-{i:03d}", chunk=chunk,
+                               scheduler=scheduler, progress=progress,
+                               connect_timeout=connect_timeout)
+            rows.append(_row(cell, s))
+        atomic_write_text(out / "sweep.csv", sweep_csv(grid, rows))
+    finally:
+        lock.release()
     return rows
