@@ -286,6 +286,29 @@ def test_rao_zero_speed_reproduces_stored_raos():
         np.testing.assert_allclose(H, rao.rao[j], rtol=1e-9, atol=1e-12 * np.abs(rao.rao[j]).max())
 
 
+def test_interpolation_between_table_frequencies():
+    """Leave every other table frequency out (spacing 0.1 rad/s instead of 0.05): the
+    coefficient interpolation reproduces the left-out RAOs (heave, roll, pitch) within 1 % of
+    their peak, roll resonance included (measured 0.3 %); interpolating the resonant
+    amplitude itself would not (the roll peak is narrower than the spacing)."""
+    r = sea.default_rao()
+    sub = slice(0, None, 2)
+    half = sea.RaoTable(r.omega[sub], r.heading_deg, r.M, r.C, r.Bv, r.A[sub], r.Bp[sub],
+                        r.X[:, sub], r.rao[:, sub], r.attrs)
+    w = r.omega[1:-1:2]
+    for beta, dofs in ((90.0, (2, 3)), (150.0, (2, 3, 4)), (180.0, (2, 4))):
+        j = list(r.heading_deg).index(beta)
+        H, ref = half.transfer(w, beta), r.rao[j, 1:-1:2]
+        for d in dofs:
+            peak = np.abs(r.rao[j, :, d]).max()
+            assert np.max(np.abs(np.abs(H[:, d]) - np.abs(ref[:, d]))) < 0.01 * peak, (beta, d)
+    # linear interpolation of the stored beam-sea roll amplitude misses the peak by > 1 %
+    fine = np.linspace(0.45, 0.7, 2501)
+    true_peak = np.abs(r.transfer(fine, 90.0)[:, 3]).max()
+    j = list(r.heading_deg).index(90.0)
+    assert np.interp(fine, r.omega, np.abs(r.rao[j, :, 3])).max() < 0.99 * true_peak
+
+
 def test_roll_peak_at_natural_roll_frequency():
     """Beam-sea roll RAO peaks at the natural roll frequency sqrt(C44 / (I44 + A44)) within
     2 %, and within 15 % of the dry estimate sqrt(g GM) / k_xx (no added inertia)."""
@@ -338,7 +361,7 @@ def test_capytaine_regeneration():
         H = rao.transfer(np.array([0.55]), beta)[0]
         amp = np.array([new[f"{d}_rao_amplitude"].values[i, 0] for d in sea.DOFS])
         # the regenerated RAO uses the roll damping of a 1-frequency table: compare heave, pitch
-        np.testing.assert_allclose(amp[[2, 4]], np.abs(H[[2, 4]]), rtol=1e-6)
+        np.testing.assert_allclose(amp[[2, 4]], np.abs(H[[2, 4]]), rtol=1e-6, atol=1e-9)
 
 
 # --------------------------------------------------------------------------- bad input

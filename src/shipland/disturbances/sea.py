@@ -118,8 +118,8 @@ def jonswap_normalisation(gamma):
 
     Numerical quadrature (scipy.integrate.quad, split at the peak x = 1, relative tolerance
     1e-12), so that the JONSWAP spectrum integrates to Hs^2/16 exactly. The Goda/DNV
-    approximation A_gamma = 1 - 0.287 ln(gamma) (DNV-RP-C205 Eq. 3.5.5.3) agrees within 1 %
-    for gamma = 3.3 (0.6573 against the exact 0.6245... see tests); it is not used.
+    approximation A_gamma = 1 - 0.287 ln(gamma) (DNV-RP-C205 Sec. 3.5.5) agrees within 0.3 %
+    for gamma = 3.3 (0.6573 against the exact 0.6558); it is not used.
     """
     from scipy.integrate import quad
 
