@@ -50,6 +50,18 @@ def test_jonswap_normalisation_against_goda():
                                rtol=1e-10)
 
 
+def test_jonswap_peak_widths():
+    """JONSWAP / PM at omega_p (1 + 0.09) and omega_p (1 - 0.07) are both C gamma^exp(-1/2):
+    sigma = 0.09 above the peak and 0.07 below (the normalisation cannot hide a wrong sigma)."""
+    Hs, Tp, g = 3.0, 10.0, 3.3
+    wp = 2 * np.pi / Tp
+    C = sea.jonswap_normalisation(g)
+    for w in (wp * 1.09, wp * 0.93):
+        ratio = sea.jonswap(w, Hs, Tp, g) / sea.bretschneider(w, Hs, Tp)
+        assert ratio == pytest.approx(C * g ** math.exp(-0.5), rel=1e-12)
+    assert sea.jonswap(wp, Hs, Tp, g) / sea.bretschneider(wp, Hs, Tp) == pytest.approx(C * g)
+
+
 def test_sea_state_table():
     """Table values (Bales 1983 most probable modal periods) and a monotone Hs."""
     assert sea.sea_state(5) == (3.25, 9.7)
@@ -275,6 +287,34 @@ def test_rao_long_wave_limits_and_symmetry():
     a, b = rao.transfer(ww, 150.0), rao.transfer(ww, 210.0)
     np.testing.assert_allclose(b[:, [0, 2, 4]], a[:, [0, 2, 4]], rtol=1e-12)
     np.testing.assert_allclose(b[:, [1, 3, 5]], -a[:, [1, 3, 5]], rtol=1e-12)
+
+
+def test_long_wave_phases_follow_the_surface():
+    """Long waves (0.2 rad/s): the hull follows the surface and its slope, in phase. In
+    Capytaine's convention eta = Re(A exp(i(k(x cos b + y sin b) - w t))), so heave -> 1,
+    pitch (bow down) -> -d eta/dx = -i k cos(b), roll (port up) -> d eta/dy = i k sin(b) times
+    a damped oscillator's amplification; and the spectral ship's time series keep these phases
+    (c / wave_c) through the conjugation to exp(+i w t)."""
+    rao = sea.default_rao()
+    w = np.array([0.2])
+    k = w[0] ** 2 / 9.81
+    for beta in (0.0, 150.0, 180.0):
+        H = rao.transfer(w, beta)[0]
+        assert H[2] == pytest.approx(1.0, abs=0.03)
+        assert H[4] / (-1j * k * math.cos(math.radians(beta))) == pytest.approx(1.0, abs=0.03)
+    Hr = rao.transfer(w, 90.0)[0, 3] / (1j * k)
+    # roll lags the slope like a damped oscillator below resonance: arg = atan(2 z r/(1 - r^2)),
+    # r = w / w_n, z = 0.07 added + 0.001 wave damping (a positive arg is a lag here)
+    r = 0.2 / rao.attrs["natural_roll_frequency_rad_s"]
+    lag = math.atan2(2 * 0.071 * r, 1 - r * r)
+    assert np.angle(Hr) == pytest.approx(lag, abs=0.01) and 1.0 < abs(Hr) < 1.3
+    ship = sea.spectral_ship(np.random.default_rng(8), sea_state_code=7, speed=0.0,
+                             heading_deg=180.0)
+    low = ship.waves.omega < 0.23
+    assert low.sum() >= 3
+    kk = ship.waves.omega[low] ** 2 / 9.81
+    np.testing.assert_allclose(ship.c[2, low] / ship.wave_c[low], 1.0, atol=0.04)
+    np.testing.assert_allclose(ship.c[4, low] / (ship.wave_c[low] * 1j * kk * -1.0), 1.0, atol=0.04)
 
 
 def test_rao_zero_speed_reproduces_stored_raos():

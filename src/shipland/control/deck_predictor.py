@@ -64,6 +64,12 @@ def state_size(order):
     return 3 + order * (order + 4)
 
 
+def default_trace_max(order, p0=DEFAULT_P0):
+    """The anti-windup bound of :func:`rls_update` used by the study: the initial trace of P,
+    order * p0."""
+    return order * p0
+
+
 def predictor_size(order):
     """Elements of the three-channel state, N_CHANNELS * state_size(order) (as (3, S))."""
     return N_CHANNELS * state_size(order)
@@ -250,13 +256,14 @@ def run_predictor(samples, order=DEFAULT_ORDER, lam=DEFAULT_LAMBDA, n_steps=20,
     """Offline driver: feed samples (3, n) one by one and forecast n_steps after each.
 
     Returns forecasts (n, 3, n_steps): forecasts[m, c, k] predicts samples[c, m + k + 1].
-    trace_max = trace_factor * order * p0 (the anti-windup bound of :func:`rls_update`)."""
+    trace_max = trace_factor * default_trace_max(order, p0) (see :func:`rls_update`)."""
     if not (0.0 < lam <= 1.0):
         raise ValueError(f"lam = {lam!r} must be a forgetting factor in (0, 1]")
     state = make_predictor(order, scales, p0)
     samples = np.ascontiguousarray(samples, dtype=float)
     out = np.zeros((samples.shape[1], N_CHANNELS, n_steps))
-    _run(state, int(order), float(lam), samples, int(n_steps), out, trace_factor * order * p0)
+    _run(state, int(order), float(lam), samples, int(n_steps), out,
+         trace_factor * default_trace_max(order, p0))
     return out
 
 
