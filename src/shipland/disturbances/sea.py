@@ -525,7 +525,11 @@ def spectral_ship(rng, *, sea_state_code=5, Hs=None, Tp=None, spectrum_name="jon
 
 
 # ------------------------------------------------------------------ Hermite evaluator
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+#: compiled without numba's runtime, like the engine's controller steps: nothing here allocates
+_KERNEL_JIT = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
+
+
+@numba.njit(**_KERNEL_JIT)
 def hermite(table, knot_dt, t):
     """(acc_heave, acc_roll, acc_pitch) at time t [s] from a :meth:`ShipMotion.knot_table`
     by cubic Hermite interpolation of the accelerations with the jerks as slopes.
@@ -553,7 +557,7 @@ def hermite(table, knot_dt, t):
     return a0, a1, a2
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(**_KERNEL_JIT)
 def hermite_many(table, knot_dt, t, out):
     """:func:`hermite` at each t[j], written into out[j, :3] (out: (len(t), 3))."""
     for j in range(t.shape[0]):
