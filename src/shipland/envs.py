@@ -186,7 +186,8 @@ class ShipLandingEnv(gymnasium.Env):
     # -- helpers ---------------------------------------------------------------------------
     def _sample(self):
         """The measurement at the current step (delay buffer) as the observation."""
-        sample(self.t, self.state, self._truth[0], self._noise, self._j, self._ybuf, self.measurement)
+        sample(self.t, self.state, self._truth[0], self._noise, self._j, self._ybuf, self.measurement,
+               self._sea)
         return self.measurement[L.Y_REL:L.Y_REL + 12].astype(np.float32)
 
     def _info(self, status, touchdown=None):
@@ -218,12 +219,13 @@ class ShipLandingEnv(gymnasium.Env):
             self.root_seed = int(self.np_random.integers(0, 2**62))
         from shipland.sim.realize import DRAW_NAMES
 
-        pt, x0, turb, noise, draws = realize(self.scenario, self.run, self.root_seed)
+        pt, x0, turb, noise, draws, sea = realize(self.scenario, self.run, self.root_seed)
         pt["delay_steps"] = self.delay  # the sensor delay in env steps
         self._truth = np.array([pt]).view(np.recarray)
         self._draws = dict(zip(DRAW_NAMES, map(float, draws)))
         self._turb = np.ascontiguousarray(turb, dtype=float)
         self._noise = np.ascontiguousarray(noise, dtype=float)
+        self._sea = np.ascontiguousarray(sea, dtype=float)
         self.state[:] = x0
         self._u[:] = 0.0
         self._out[:] = L.new_control_out()
@@ -245,7 +247,8 @@ class ShipLandingEnv(gymnasium.Env):
         k0 = self._k
         status, info_code, self._k, _, t_end = advance(
             k0, min(self.n_sub, self.n_steps + 1 - k0), 0.0, self.h, self.n_steps, self.state,
-            self._u, self._out[0], pt, self._turb, 0, self._no_log, 0, self._summary, self._work)
+            self._u, self._out[0], pt, self._turb, self._sea, 0, self._no_log, 0, self._summary,
+            self._work)
         self._j += 1
         self.t = self._k * self.h if status == L.STATUS_RUNNING else t_end
         rel = self._rel

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[2] / "src" / "shipland"
-LAYERS = ["core", "models", "disturbances", "control", "config", "sim", "experiments",
+LAYERS = ["core|data", "models", "disturbances", "control", "config", "sim", "experiments",
           "plotting", "cli|envs"]
 RANK = {name: i for i, group in enumerate(LAYERS) for name in group.split("|")}
 

@@ -13,12 +13,14 @@ from pathlib import Path
 
 import numpy as np
 
+from shipland.control import deck_predictor as dp
 from shipland.control.observers import observer_gain_errors
 from shipland.config.schema import ScenarioError, build, section, spec, table, to_dict, to_toml
+from shipland.disturbances import sea as spectral_sea
 from shipland.disturbances.turbulence import DEFAULT_L, DEFAULT_V_WIND
 from shipland.disturbances.wind import (PAPER_WIND_BASE_CONDITION_1, PAPER_WIND_C,
                                         PAPER_WIND_OMEGA)
-from shipland.models.ship import SEA_STATES, SeaState, consistent_rates
+from shipland.models.ship import SEA_STATES, SHIP_MODELS, SeaState, consistent_rates
 from shipland.core import layout as L
 
 PI8 = math.pi / 8
@@ -66,6 +68,37 @@ class SeaSpec:
 
 
 @dataclass(frozen=True)
+class SpectralSpec:
+    spectrum: str = spec("jonswap", "", "spectral ship: wave spectrum ('jonswap' uses gamma; "
+                         "'bretschneider' and its synonym 'ittc' do not)", choices=spectral_sea.SPECTRA)
+    sea_state: int = spec(5, "", "spectral ship: sea-state code whose Hs and Tp are used unless "
+                          "given (Bales table, docs/seas.md)", lo=0, hi=7, integer=True)
+    Hs: float = spec(None, "m", "spectral ship: significant wave height (unset: sea_state's)",
+                     lo=0.0, hi=30.0)
+    Tp: float = spec(None, "s", "spectral ship: peak period (unset: sea_state's)", lo=0.0,
+                     lo_open=True, hi=60.0)
+    gamma: float = spec(3.3, "", "spectral ship: JONSWAP peak-enhancement factor", lo=1.0, hi=10.0)
+    components: int = spec(128, "", "spectral ship: wave components N, random phases and "
+                           "frequencies per run (>= 64 recommended)", lo=8, hi=4096, integer=True)
+    heading_deg: float = spec(150.0, "deg", "spectral ship: direction the waves travel, from the bow "
+                              "toward port (180 head seas, 0 following, 90 beam seas from starboard)",
+                              lo=-360.0, hi=360.0)
+    speed: float = spec(None, "m/s", "spectral ship: speed U of the encounter frequency; sets the "
+                        "surge thrust ship.T_x = d_11 U (steady surge U); unset: U = T_x / d_11",
+                        lo=0.0, hi=30.0)
+    lever_arm: tuple = spec([-45.0, 0.0, 4.0], "m", "spectral ship: landing spot from the ship's CG, "
+                            "ship frame (x bow, y port, z up); the relative state is taken there",
+                            n=3, lo=-500.0, hi=500.0)
+    rao_file: str = spec("", "", "spectral ship: hull RAO file (netCDF, docs/seas.md); empty: the "
+                         "packaged frigate")
+
+    def hs_tp(self):
+        """(Hs [m], Tp [s]): the given values or the sea_state's."""
+        hs0, tp0 = spectral_sea.sea_state(self.sea_state)
+        return (hs0 if self.Hs is None else self.Hs), (tp0 if self.Tp is None else self.Tp)
+
+
+@dataclass(frozen=True)
 class ShipSpec:
     m_11: float = spec(150.0, "kg", "surge mass (Table 1)", **POS)
     m_22: float = spec(150.0, "kg", "sway mass (Table 1)", **POS)
@@ -76,6 +109,10 @@ class ShipSpec:
     T_x: float = spec(100.0, "N", "surge thrust (Table 1)")
     T_y: float = spec(-50.0, "N", "sway thrust (Table 1)")
     T_z: float = spec(0.0, "N m", "yaw moment (Table 1)")
+    model: str = spec("paper", "", "heave, roll and pitch: 'paper' (Table 2 sinusoids, Eq. 6) or "
+                      "'spectral' (irregular sea through the hull's RAOs, [ship.spectral])",
+                      choices=tuple(SHIP_MODELS))
+    spectral: SpectralSpec = section(SpectralSpec)
     sea_state: str = spec("2", "", "Table 2 sea state, 'calm' (no waves) or 'custom' ([ship.sea])",
                           choices=("calm", "2", "6", "custom"))
     sea: SeaSpec = section(SeaSpec)
@@ -107,7 +144,8 @@ class TurbulenceSpec:
     enabled: bool = spec(True, "", "add shaping-filter turbulence (Sec. 5)")
     sigma: tuple = spec([2.0] * 6, "N, N m", "intensities sigma for [x, y, z, phi, theta, psi]", n=6, lo=0.0)
     length_scale: tuple = spec(list(DEFAULT_L), "m", "turbulence length scales L_i", n=6, lo=0.0, lo_open=True)
-    V_wind: float = spec(DEFAULT_V_WIND, "m/s", "V_wind in q = V_wind / L", **POS)
+    V_wind: float = spec(DEFAULT_V_WIND, "m/s", "V_wind in q = V_wind / L", lo=0.0, lo_open=True,
+                         hi=1000.0)
     normalization: str = spec("std", "", "'std': output std = sigma; 'paper': literal gain sigma sqrt(q)",
                               choices=("std", "paper"))
     translational_scale: float = spec(1.0, "", "factor on the force channels", **NONNEG)
@@ -183,6 +221,18 @@ class AdaptiveSMCSpec:
 
 
 @dataclass(frozen=True)
+class DeckPredictorSpec:
+    rate_hz: float = spec(1.0 / dp.DEFAULT_DT, "Hz", "deck-motion predictor sample rate (decimated "
+                          "from the controller; must divide sim.control_rate_hz)", **POS)
+    order: int = spec(dp.DEFAULT_ORDER, "", "autoregressive order p of each channel", lo=3,
+                      hi=dp.MAX_ORDER, integer=True)
+    forgetting: float = spec(dp.DEFAULT_LAMBDA, "", "recursive-least-squares forgetting factor",
+                             lo=0.9, hi=1.0, lo_open=True)
+    warmup_s: float = spec(60.0, "s", "no landing window is declared before this much ship motion "
+                           "was measured (the fit needs it; docs/seas.md)", **NONNEG)
+
+
+@dataclass(frozen=True)
 class ControlSpec:
     law: str = spec("fixed-time", "", "sliding law", choices=tuple(L.LAWS))
     fidelity: str = spec("robust", "", "'paper' (printed law, typos fixed), 'ideal-outer-loop' "
@@ -207,6 +257,7 @@ class ControlSpec:
     limits: LimitsSpec = section(LimitsSpec)
     finite_time: FiniteTimeSpec = section(FiniteTimeSpec)
     adaptive_smc: AdaptiveSMCSpec = section(AdaptiveSMCSpec)
+    deck_predictor: DeckPredictorSpec = section(DeckPredictorSpec)
     open_loop_u: tuple = spec([0.0, 0.0, 0.0, 0.0], "N, N, rad, rad", "open-loop rotor inputs; all 0 = hover trim", n=4)
     user: dict = table("gains of a user controller: name = number or list of numbers, passed to "
                        "it as a record (docs/controllers.md); unused by the built-in laws")
@@ -226,6 +277,24 @@ class MissionSpec:
     success_radius: float = spec(0.45, "m", "landing requirement R (Sec. 5.2)", **POS)
     max_sink_rate: float = spec(0.5, "m/s", "touchdown sink-rate limit (our choice; docs/claims.md)", **POS)
     max_attitude_deg: float = spec(5.0, "deg", "touchdown relative-attitude limit (our choice)", **POS)
+    timing: str = spec("ready", "", "'ready': descend once the switch condition holds; 'quiescent': "
+                       "then hold the hover until the predicted deck motion over quiescent_window_s "
+                       "is within the quiescent_max_* limits (docs/seas.md)", choices=tuple(L.TIMINGS))
+    quiescent_window_s: float = spec(5.0, "s", "quiescent timing: the descent's duration, over which "
+                                     "the predicted deck motion must stay within the limits",
+                                     lo=0.0, lo_open=True, hi=30.0)
+    quiescent_max_roll_deg: float = spec(2.5, "deg", "quiescent timing: max |deck roll| over the "
+                                         "window (STANAG 4154: 2.5)", **POS)
+    quiescent_max_pitch_deg: float = spec(1.5, "deg", "quiescent timing: max |deck pitch| over the "
+                                          "window (STANAG 4154: 1.5)", **POS)
+    quiescent_max_heave_rate: float = spec(1.0, "m/s", "quiescent timing: rms heave velocity of the "
+                                           "landing spot over the window (STANAG 4154: 1.0)", **POS)
+    quiescent_timeout_s: float = spec(120.0, "s", "quiescent timing: longest hold, then "
+                                      "quiescent_timeout_action", **POS)
+    quiescent_timeout_action: str = spec("land", "", "quiescent timing, after the timeout: 'land' "
+                                         "anyway or 'wave-off' (abandon: hover to the end of the run, "
+                                         "status timeout; the go-around is pending)",
+                                         choices=tuple(L.TIMEOUT_ACTIONS))
 
 
 @dataclass(frozen=True)
@@ -456,10 +525,11 @@ def _mission_errors(sc):
         errors.append(f"control.fidelity: 'ideal-outer-loop' needs mission.mode = 'approach' "
                       f"(got {mi.mode!r}): the descent (RAC) has no designed Pi_1 to apply")
     x0 = [float(v) for v in to_state(sc, np.zeros(3))[0]]   # Python floats: overflow -> inf, no warning
-    dz = x0[2] - x0[14]
+    dz = x0[2] - x0[14] - spot_height(sc, x0)
     if mi.mode != "approach" and not dz > mi.z_touchdown:
         errors.append(f"mission.z_touchdown: {mi.z_touchdown:g} m must be below the initial "
-                      f"relative height {dz:g} m (initial.xi_1[2] - initial.xi_2[2])")
+                      f"relative height {dz:g} m (initial.xi_1[2] - initial.xi_2[2], to the "
+                      f"landing spot)")
     zd = sc.control.xi_d[2]
     if mi.mode != "descent" and not zd > mi.z_touchdown:
         errors.append(f"control.xi_d[2]: desired relative height {zd:g} m must be above "
@@ -477,6 +547,37 @@ def _mission_errors(sc):
     return errors
 
 
+def _sea_errors(sc):
+    """The spectral ship (its RAO file must load) and the quiescent-period timing."""
+    errors = []
+    sh, mi = sc.ship, sc.mission
+    if sh.model == "spectral":
+        try:
+            spectral_sea.rao_table(sh.spectral.rao_file)
+        except ValueError as e:
+            errors.append(f"ship.spectral.rao_file: {e}")
+        if sh.initial_rates == "zero":
+            errors.append("ship.initial_rates: 'zero' is the paper model's option; the spectral "
+                          "ship starts on its wave motion (set ship.initial_rates = 'consistent')")
+    if mi.timing == "quiescent":
+        if mi.mode != "landing":
+            errors.append(f"mission.timing: 'quiescent' needs mission.mode = 'landing' (got "
+                          f"{mi.mode!r}): it holds the hover before the descent")
+        if sc.control.law == "open-loop":
+            errors.append("mission.timing: 'quiescent' needs a closed-loop control.law (the "
+                          "open-loop law has no mission)")
+        dpr = sc.control.deck_predictor
+        ratio = sc.sim.control_rate_hz / dpr.rate_hz
+        if not (ratio >= 1.0 - 1e-9 and abs(ratio - round(ratio)) <= 1e-9 * ratio):
+            errors.append(f"control.deck_predictor.rate_hz: {dpr.rate_hz:g} Hz must be "
+                          f"sim.control_rate_hz = {sc.sim.control_rate_hz:g} Hz divided by a whole "
+                          f"number (got {ratio:.6g})")
+        if not mi.quiescent_window_s * dpr.rate_hz >= 1.0 - 1e-9:
+            errors.append(f"mission.quiescent_window_s: {mi.quiescent_window_s:g} s is shorter than "
+                          f"one predictor sample (control.deck_predictor.rate_hz = {dpr.rate_hz:g} Hz)")
+    return errors
+
+
 def structural_errors(sc):
     """Cross-field rules of the paper and of the engine, one message per violation.
 
@@ -491,6 +592,7 @@ def structural_errors(sc):
     errors += _disturbance_errors(sc)
     errors += _limit_errors(sc)
     errors += _mission_errors(sc)
+    errors += _sea_errors(sc)
     return errors
 
 
@@ -597,8 +699,34 @@ def _angles(values, order):
     return a[::-1].copy() if order == "psi,theta,phi" else a
 
 
+def lever_arm(sc):
+    """The landing spot's lever arm from the ship's CG (m, ship frame): (0, 0, 0) for the
+    paper's ship (it lands on the CG), ``ship.spectral.lever_arm`` for the spectral one."""
+    return tuple(sc.ship.spectral.lever_arm) if sc.ship.model == "spectral" else (0.0, 0.0, 0.0)
+
+
+def encounter_speed(sc):
+    """The spectral ship's speed U [m/s] for the encounter frequency: ship.spectral.speed, or
+    the steady surge speed T_x / d_11 of the 3-DOF model (Eq. 6 with v2 = r2 = 0) when
+    unset; with speed set the surge thrust becomes d_11 U (``sim.records.pack_truth``), so
+    the integrated ship always moves at the speed its waves are met with."""
+    sp = sc.ship.spectral.speed
+    return float(sc.ship.T_x / sc.ship.d_11 if sp is None else sp)
+
+
+def spot_height(sc, x0):
+    """Height of the landing spot above the ship's CG, (R_t2 r)_z (third row of R_t2,
+    docs/frames.md), for the state x0."""
+    r = lever_arm(sc)
+    phi, theta = x0[15], x0[16]
+    return (-math.sin(theta) * r[0] + math.cos(theta) * math.sin(phi) * r[1]
+            + math.cos(theta) * math.cos(phi) * r[2])
+
+
 def to_state(sc, varrho):
-    """Initial plant state x0 (24) and the ship wave quantities (zeta, vartheta)."""
+    """Initial plant state x0 (24) and the ship wave quantities (zeta, vartheta).
+
+    The spectral ship's wave motion at t = 0 is added per run (``sim.realize``)."""
     ini = sc.initial
     eta_1 = _angles(ini.eta_1, ini.angle_order)
     eta_2 = _angles(ini.eta_2, ini.angle_order)
@@ -608,7 +736,7 @@ def to_state(sc, varrho):
     zeta, vartheta = sea.zeta(), sea.vartheta()
     V_2 = np.array(ini.V_2, dtype=float)
     Omega_2 = np.array(ini.Omega_2, dtype=float)
-    if sc.ship.initial_rates == "consistent":
+    if sc.ship.initial_rates == "consistent" and sc.ship.model == "paper":
         r = consistent_rates(zeta, vartheta, varrho)
         V_2[2] += r[0]
         Omega_2[0] += r[1]

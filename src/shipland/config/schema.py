@@ -23,7 +23,10 @@ class ScenarioError(ValueError):
 
 def spec(default, unit="", doc="", lo=None, hi=None, lo_open=False, hi_open=False,
          choices=None, n=None, integer=False):
-    """A validated scenario field. ``n``: length of a list field; ``integer``: whole number."""
+    """A validated scenario field. ``n``: length of a list field; ``integer``: whole number.
+
+    ``default=None``: an optional number, unset unless given (its meaning when unset is in
+    ``doc``); an unset key is left out of the TOML form."""
     if isinstance(default, list):
         default = tuple(default)
     item = default[0] if isinstance(default, tuple) else default
@@ -193,7 +196,7 @@ def build(cls, data, prefix, errors):
             values[f.name] = v if v is not None else MappingProxyType({})
             continue
         default = f.default if f.default is not MISSING else None
-        if f.name not in data:
+        if f.name not in data or (default is None and data[f.name] is None):
             values[f.name] = default
             continue
         v = _check_value(key, data[f.name], default, f.metadata, errors)
@@ -235,7 +238,8 @@ def _toml_value(v):
 
 def to_toml(d, prefix=""):
     """Nested dict -> TOML text (scalars first, then sub-tables)."""
-    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items()
+             if not isinstance(v, dict) and v is not None]  # None: an unset optional key
     for k, v in d.items():
         if isinstance(v, dict):
             name = f"{prefix}.{k}" if prefix else k

@@ -25,14 +25,16 @@ so every law sees the same plant and disturbances.
 import numba
 import numpy as np
 
+from shipland.control import deck_predictor as dp
 from shipland.control.command_filter import command_filter_step
 from shipland.control.ntsm import (LawTerms, NTSMGains, Surface, adaptive_smc, adaptive_smc_k_dot,
                                    finite_time, ntsm_input3, ntsm_terms3, ntsm_terms3x2)
 from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
-from shipland.core.jit import FAST, INLINE
+from shipland.core.jit import FAST, INLINE, STEP
 from shipland.core.layout import (LAW_FIXED_TIME, LAW_FINITE_TIME, LAW_OPEN_LOOP,
-                                  MISSION_APPROACH, MISSION_DESCENT, PHASE_APPROACH,
-                                  PHASE_DESCENT, SWITCH_HOVER, Y_ACC, Y_REL)
+                                  MISSION_APPROACH, MISSION_DESCENT, N_C, PHASE_APPROACH,
+                                  PHASE_DESCENT, SWITCH_HOVER, TIMEOUT_LAND, TIMING_QUIESCENT,
+                                  Y_ACC, Y_REL)
 from shipland.core.vmath import cos3
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import ship_inertial_acceleration
@@ -54,8 +56,37 @@ C_Z8 = 27
 C_KHAT = 30          # adaptive SMC gains (6: x, y, z, phi, theta, psi)
 C_REF = 36           # attitude reference of the last sample (3): the hover criterion
 N_C_BUILTIN = 39
+# quiescent-period timing (mission.timing = "quiescent"): slots 80-95 of c, then the deck-motion
+# predictor from index N_C on (``predictor_layout``; ``builtin_state_size``)
+C_Q_STATE = 80       # Q_IDLE, Q_HOLD (switch condition met, waiting), Q_DONE, Q_ABANDONED
+C_Q_T0 = 81          # time the hold began [s]
+C_Q_COUNT = 82       # controller samples seen (decimation to the predictor rate)
+C_Q_FRESH = 83       # 1 after a predictor sample whose window was evaluated
+C_Q_OK = 84          # 1 if that window was within the limits
+C_Q_WIN = 85         # that window (4): max |roll|, max |pitch|, rms and max heave rate
+C_Q_T_GO = 89        # time the descent was released [s]
+Q_IDLE, Q_HOLD, Q_DONE, Q_ABANDONED = 0.0, 1.0, 2.0, 3.0
 
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE = 0, 1, 2, 3
+
+
+def predictor_layout(order, n_window):
+    """Where the deck-motion predictor lives in the private state c: (offset, stride, buf,
+    size): three AR(order) channel states of ``stride`` = deck_predictor.state_size(order)
+    floats from ``offset`` = N_C, then the forecast (3, buf = n_window) and the window (4);
+    ``size`` = the whole c the built-in controller then needs (AR(60): 11 655 floats,
+    91 kB per run)."""
+    stride = dp.state_size(order)
+    buf = n_window
+    return N_C, stride, buf, N_C + 3 * stride + 3 * buf + 4
+
+
+def builtin_state_size(p):
+    """Length of the built-in controller's private state for the nominal record ``p``:
+    ``layout.N_C`` (96), or the predictor's ``predictor_layout`` size with quiescent timing."""
+    if int(p["timing"]) != TIMING_QUIESCENT:
+        return N_C
+    return predictor_layout(int(p["pred_order"]), int(p["q_n_window"]))[3]
 
 
 @numba.njit(**INLINE)
@@ -220,7 +251,7 @@ def rpc_step(t, c, y, p, out):
     # 3-vectors are read from y and c as values (vec3) and stored back (put3): an array
     # slice would cost two atomic reference-count updates per use in the step loop.
     h = p.T_s
-    a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
+    a2 = ship_inertial_acceleration(y, y, 12, Y_ACC, (p.r_spot_x, p.r_spot_y, p.r_spot_z))
     eta1 = vec3(y, 6)
     Om1 = vec3(y, 9)
     # outer loop, Eq. (8): dxi_ddot = F1 + Pi1 + d1
@@ -306,7 +337,7 @@ def rpc_step(t, c, y, p, out):
 def rac_step(t, c, y, p, out):
     """Relative attitude-altitude control (Eqs. 29-38) with observers (31), (32)."""
     h = p.T_s
-    a2 = ship_inertial_acceleration(y, y, 12, Y_ACC)
+    a2 = ship_inertial_acceleration(y, y, 12, Y_ACC, (p.r_spot_x, p.r_spot_y, p.r_spot_z))
     eta1, Om1 = vec3(y, 6), vec3(y, 9)
     eta2, Om2 = vec3(y, 15), vec3(y, 21)
     init = c[C_INIT] == 0.0
@@ -371,6 +402,74 @@ def hover_reached(y, c, p):
     return e < p.hover_pos_tol and v < p.hover_vel_tol and np.sqrt(a) < p.hover_att_tol
 
 
+@numba.njit(**STEP)
+def deck_sample(c, y, p):
+    """Every ``p.pred_every`` controller samples: feed the deck-motion predictor
+    (``control.deck_predictor``, AR/RLS) the measured landing-spot heave velocity
+    [R_t2 (V_2 + Omega_2 x r)]_z, deck roll phi_2 and pitch theta_2 (ship states of y only),
+    forecast ``q_n_window`` samples and evaluate the landing window over them
+    (C_Q_FRESH, C_Q_OK, C_Q_WIN). Nothing is declared before ``pred_warmup`` samples."""
+    order, off, S, nb = p.pred_order, p.pred_offset, p.pred_stride, p.pred_buf
+    st = c[off:off + 3 * S].reshape((3, S))
+    if c[C_Q_COUNT] == 0.0:
+        for ch in range(3):
+            dp.rls_init(st[ch], order, 1.0 if ch == 0 else 0.017453292519943295, p.pred_p0)
+    n = c[C_Q_COUNT]
+    c[C_Q_COUNT] = n + 1.0
+    if n % p.pred_every != 0.0:
+        return
+    eta2 = vec3(y, 15)
+    w = cross(vec3(y, 21), (p.r_spot_x, p.r_spot_y, p.r_spot_z))
+    R = R_t(eta2)
+    vz = R[2][0] * (y[18] + w[0]) + R[2][1] * (y[19] + w[1]) + R[2][2] * (y[20] + w[2])
+    dp.predictor_update(st, order, p.pred_lambda, vz, eta2[0], eta2[1], p.pred_trace_max)
+    pred = c[off + 3 * S:off + 3 * S + 3 * nb].reshape((3, nb))
+    win = c[off + 3 * S + 3 * nb:off + 3 * S + 3 * nb + 4]
+    dp.predictor_predict(st, order, p.q_n_window, pred)
+    ok = dp.deck_window_rate(st, order, pred, 0, p.q_n_window, win) == 1
+    ok = ok and st[0, 0] >= p.pred_warmup
+    ok = ok and dp.quiescent(win, p.q_max_roll, p.q_max_pitch, p.q_max_heave_rate)
+    c[C_Q_FRESH] = 1.0
+    c[C_Q_OK] = 1.0 if ok else 0.0
+    for i in range(4):
+        c[C_Q_WIN + i] = win[i]
+
+
+@numba.njit(**STEP)
+def hold_for_window(t, c, p, out, ready):
+    """The quiescent-period gate between "the switch condition holds" (``ready``) and the
+    descent: with ``p.timing`` quiescent, hold (out.holding, the engine counts the wait)
+    until a fresh predictor sample finds the deck motion over the descent's window within
+    the limits, or until ``p.q_timeout`` (then land anyway, or abandon the landing: the
+    helicopter keeps hovering). Returns whether the descent starts now; ``ready`` itself
+    with timing "ready"."""
+    if p.timing != TIMING_QUIESCENT:
+        return ready
+    state = c[C_Q_STATE]
+    if state == Q_IDLE:
+        if not ready:
+            return False
+        c[C_Q_STATE] = Q_HOLD
+        c[C_Q_T0] = t
+    elif state != Q_HOLD:
+        out.holding = False
+        return False
+    go = c[C_Q_FRESH] == 1.0 and c[C_Q_OK] == 1.0
+    c[C_Q_FRESH] = 0.0
+    if not go and t - c[C_Q_T0] >= p.q_timeout:
+        if p.q_timeout_action == TIMEOUT_LAND:
+            go = True
+        else:
+            c[C_Q_STATE] = Q_ABANDONED
+            out.holding = False
+            return False
+    if go:
+        c[C_Q_STATE] = Q_DONE
+        c[C_Q_T_GO] = t
+    out.holding = not go
+    return go
+
+
 @numba.njit(**FAST)
 def open_loop_step(t, c, y, p, out):
     """Constant rotor inputs u_open (the hover trim by default; scenario hover-open-loop)."""
@@ -385,17 +484,23 @@ def builtin_control(t, c, y, p, user, out):
     """Dual-phase mission: approach under RPC, switch (time or hover), descent under RAC.
 
     Phase (``out.phase``): PHASE_APPROACH under RPC, PHASE_DESCENT under RAC; touchdown is
-    armed in the descent only.
+    armed in the descent only. With ``mission.timing = "quiescent"`` the switch waits in the
+    hover for a predicted deck window (:func:`hold_for_window`, fed by :func:`deck_sample`).
+    The ship acceleration the laws compensate is that of the landing spot (lever arm
+    ``r_spot``; 0 for the paper's ship).
     """
     if p.law == LAW_OPEN_LOOP:
         open_loop_step(t, c, y, p, out)
         return
+    if p.timing == TIMING_QUIESCENT and out.phase == PHASE_APPROACH:
+        deck_sample(c, y, p)  # the deck-motion predictor, from the first sample on
     if c[C_INIT] == 0.0:
         out.phase = PHASE_DESCENT if p.mission == MISSION_DESCENT else PHASE_APPROACH
         for i in range(6):
             c[C_KHAT + i] = p.asmc_k0
     elif out.phase == PHASE_APPROACH and p.mission != MISSION_APPROACH:
         go = hover_reached(y, c, p) if p.switch_mode == SWITCH_HOVER else t >= p.t_switch
+        go = hold_for_window(t, c, p, out, go)  # mission.timing: ready, or a deck window
         if go:
             # continuous hand-over: RAC observers start from the RPC estimates
             out.phase = PHASE_DESCENT

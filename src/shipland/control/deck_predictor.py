@@ -25,7 +25,7 @@ of, e.g., Yumori, "Real time prediction of ship response to ocean waves using ti
 analysis", OCEANS 1981). The limit of any such predictor is the same: the forecast of a
 random sea decays toward zero over a few wave-group periods.
 
-Everything here is compiled without numba's runtime (``_nrt=False``): the functions
+Everything here is compiled without numba's runtime (``core.jit.STEP``): the functions
 allocate nothing (compilation would fail otherwise) and write into caller-provided arrays,
 so they can run inside the compiled controller. State of one channel, a float64 vector of
 :func:`state_size` (order) = 3 + order (order + 4) entries:
@@ -43,13 +43,14 @@ import math
 import numba
 import numpy as np
 
-NRT_FREE = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
+from shipland.core.jit import INLINE, STEP
 
 N_CHANNELS = 3  #: deck-spot heave [m], roll [rad], pitch [rad]
 #: default sampling interval [s], AR order and forgetting factor (docs/seas.md)
 DEFAULT_DT = 0.5
 DEFAULT_ORDER = 60
 DEFAULT_LAMBDA = 0.998
+MAX_ORDER = 200  #: largest AR order accepted
 #: default channel scales: the sample units the covariance P0 refers to (1 m, 1 deg, 1 deg)
 DEFAULT_SCALES = (1.0, math.radians(1.0), math.radians(1.0))
 DEFAULT_P0 = 100.0
@@ -75,7 +76,7 @@ def predictor_size(order):
     return N_CHANNELS * state_size(order)
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def rls_init(state, order, scale, p0):
     """Reset one channel: no samples, a = 0, P = p0 I, samples divided by ``scale``."""
     for i in range(state.shape[0]):
@@ -86,7 +87,7 @@ def rls_init(state, order, scale, p0):
         state[ip + i * order + i] = p0
 
 
-@numba.njit(**NRT_FREE, inline="always")
+@numba.njit(**INLINE)
 def _hist(state, order, j):
     """Sample y_{n-j} (scaled) for j = 0 .. order-1, n the latest sample."""
     head = int(state[_I_HEAD])
@@ -94,7 +95,7 @@ def _hist(state, order, j):
     return state[_I_A + order + order * order + k]
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def rls_update(state, order, lam, y, trace_max):
     """Add sample y (channel units) and update the AR coefficients by RLS; returns the
     one-step prediction error (scaled units; 0 before ``order`` samples were seen).
@@ -144,7 +145,7 @@ def rls_update(state, order, lam, y, trace_max):
     return err
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def ar_predict(state, order, n_steps, out):
     """Iterated forecast: out[k] = y_hat_{n+k+1} (channel units), k = 0 .. n_steps-1.
 
@@ -168,14 +169,14 @@ def ar_predict(state, order, n_steps, out):
         out[k] = s * sc
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def predictor_init(state, order, scales, p0):
     """Reset the three-channel state (3, state_size(order)) with channel ``scales`` (3,)."""
     for c in range(N_CHANNELS):
         rls_init(state[c], order, scales[c], p0)
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def predictor_update(state, order, lam, heave, roll, pitch, trace_max):
     """Feed one decimated sample of deck-spot heave [m], roll [rad] and pitch [rad]."""
     rls_update(state[0], order, lam, heave, trace_max)
@@ -183,14 +184,14 @@ def predictor_update(state, order, lam, heave, roll, pitch, trace_max):
     rls_update(state[2], order, lam, pitch, trace_max)
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def predictor_predict(state, order, n_steps, out):
     """Forecast all channels: out[c, k] at t_now + (k + 1) dt, out of shape (3, >= n_steps)."""
     for c in range(N_CHANNELS):
         ar_predict(state[c], order, n_steps, out[c])
 
 
-@numba.njit(**NRT_FREE, inline="always")
+@numba.njit(**INLINE)
 def _seq(state, order, pred, k):
     """Heave sequence z_k: z_k = pred[0, k-1] for k >= 1, the measured y_{n+k} for k <= 0."""
     if k >= 1:
@@ -198,7 +199,7 @@ def _seq(state, order, pred, k):
     return _hist(state[0], order, -k) * state[0, _I_SCALE]
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def deck_window(state, order, pred, n_pred, dt, k0, k1, out):
     """Landing-window quantities over samples k0..k1 (times t_now + k dt, 0 <= k0 <= k1 <=
     n_pred) of a forecast ``pred`` (3, >= n_pred) from :func:`predictor_predict`:
@@ -234,7 +235,33 @@ def deck_window(state, order, pred, n_pred, dt, k0, k1, out):
     return 1
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
+def deck_window_rate(state, order, pred, k0, k1, out):
+    """:func:`deck_window` for a predictor whose channel 0 is the heave *velocity* [m/s]
+    (the built-in controller's choice: measured directly, zero-mean, no differencing): over
+    forecast samples k0..k1 (k = 0 the latest measurement, 0 <= k0 <= k1 <= pred's length),
+    out = [max |roll|, max |pitch|, rms heave velocity, max |heave velocity|]."""
+    for i in range(4):
+        out[i] = 0.0
+    if k0 < 0 or k1 < k0 or k1 > pred.shape[1]:
+        return 0
+    for k in range(k0, k1 + 1):
+        for ch in range(3):
+            if k >= 1:
+                v = pred[ch, k - 1]
+            else:
+                v = _hist(state[ch], order, -k) * state[ch, _I_SCALE]
+            if ch == 0:
+                out[2] += v * v
+                if abs(v) > out[3]:
+                    out[3] = abs(v)
+            elif abs(v) > out[ch - 1]:
+                out[ch - 1] = abs(v)
+    out[2] = math.sqrt(out[2] / (k1 - k0 + 1))
+    return 1
+
+
+@numba.njit(**STEP)
 def quiescent(window, max_roll, max_pitch, max_heave_rate_rms):
     """True when a :func:`deck_window` result is inside the limits (rad, rad, m/s rms)."""
     return window[0] <= max_roll and window[1] <= max_pitch and window[2] <= max_heave_rate_rms
@@ -242,8 +269,8 @@ def quiescent(window, max_roll, max_pitch, max_heave_rate_rms):
 
 def make_predictor(order=DEFAULT_ORDER, scales=DEFAULT_SCALES, p0=DEFAULT_P0):
     """A fresh (3, state_size(order)) state, initialised (Python helper, allocates)."""
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 3 <= order <= 200:
-        raise ValueError(f"order = {order!r} must be an integer in [3, 200]")
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 3 <= order <= MAX_ORDER:
+        raise ValueError(f"order = {order!r} must be an integer in [3, {MAX_ORDER}]")
     if not (np.isfinite(p0) and p0 > 0):
         raise ValueError(f"p0 = {p0!r} must be > 0")
     state = np.zeros((N_CHANNELS, state_size(int(order))))
@@ -267,7 +294,7 @@ def run_predictor(samples, order=DEFAULT_ORDER, lam=DEFAULT_LAMBDA, n_steps=20,
     return out
 
 
-@numba.njit(**NRT_FREE)
+@numba.njit(**STEP)
 def _run(state, order, lam, samples, n_steps, out, trace_max):
     for m in range(samples.shape[1]):
         predictor_update(state, order, lam, samples[0, m], samples[1, m], samples[2, m], trace_max)

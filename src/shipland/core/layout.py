@@ -19,6 +19,10 @@ MISSION_APPROACH, MISSION_DESCENT, MISSION_LANDING = 0, 1, 2
 MISSIONS = {"approach": MISSION_APPROACH, "descent": MISSION_DESCENT, "landing": MISSION_LANDING}
 SWITCH_TIME, SWITCH_HOVER = 0, 1
 PHASE_APPROACH, PHASE_DESCENT = 0, 1  # controller output ``phase`` of the built-in mission
+TIMING_READY, TIMING_QUIESCENT = 0, 1  # mission.timing: descend when ready / in a deck window
+TIMINGS = {"ready": TIMING_READY, "quiescent": TIMING_QUIESCENT}
+TIMEOUT_LAND, TIMEOUT_WAVE_OFF = 0, 1  # mission.quiescent_timeout_action
+TIMEOUT_ACTIONS = {"land": TIMEOUT_LAND, "wave-off": TIMEOUT_WAVE_OFF}
 
 # --- plant state x (24) ----------------------------------------------------------------
 N_X = 24
@@ -35,7 +39,9 @@ Y_REL = 30
 N_Y = 42
 N_U = 4  # rotor inputs [T_m, T_t, a_s, b_s]
 N_W = 6  # disturbances [d_f (3, inertial N), d_tau (3, body N m)]
-N_C = 96  # float64 slots of a controller's private state (zero at the start of a run)
+N_C = 96  # float64 slots of a controller's private state (zero at the start of a run); the
+# built-in mission with mission.timing = "quiescent" gets more (its deck-motion predictor,
+# control.cascade.builtin_state_size)
 
 # --- the controller's declared output --------------------------------------------------
 CONTROL_OUT_DTYPE = np.dtype([
@@ -44,6 +50,7 @@ CONTROL_OUT_DTYPE = np.dtype([
     ("phase", np.int64),              # mission phase (built-in: 0 approach, 1 descent)
     ("touchdown_armed", np.bool_),    # touchdown is detected only while armed
     ("saturated", np.bool_),          # this sample's inputs were clipped to a limit
+    ("holding", np.bool_),            # waiting for a landing window (adds to the wait time)
     ("eta_1d", np.float64, (3,)),     # attitude reference tracked [rad] (diagnostic)
     ("s", np.float64, (6,)),          # sliding variables, outer (3) and inner (3) (diagnostic)
     ("d_hat_f", np.float64, (3,)),    # translational disturbance estimate [m/s^2] (diagnostic)
@@ -72,10 +79,14 @@ def new_control_out():
 S_STATUS, S_T_END, S_INFO, S_TD_T, S_TD_X, S_TD_Y, S_TD_VZ = 0, 1, 2, 3, 4, 5, 6
 S_TD_PHI, S_TD_THETA, S_TD_PSI, S_T_SWITCH = 7, 8, 9, 10
 S_PEAK_TM, S_PEAK_TAU_X, S_PEAK_TAU_Y, S_PEAK_TAU_Z, S_SAT_TIME = 11, 12, 13, 14, 15
-N_S = 16
+# deck roll, pitch [rad] and the landing spot's vertical velocity [m/s] at touchdown; the
+# time the controller held for a landing window (out.holding) [s]
+S_TD_DECK_PHI, S_TD_DECK_THETA, S_TD_DECK_VZ, S_WAIT = 16, 17, 18, 19
+N_S = 20
 SUMMARY_NAMES = ("status_code", "t_end", "info", "td_time", "td_x", "td_y", "td_vz",
                  "td_phi", "td_theta", "td_psi", "t_switch", "peak_T_m",
-                 "peak_tau_x", "peak_tau_y", "peak_tau_z", "saturated_time")
+                 "peak_tau_x", "peak_tau_y", "peak_tau_z", "saturated_time",
+                 "td_deck_phi", "td_deck_theta", "td_deck_vz", "wait_time")
 
 # --- run status -------------------------------------------------------------------------
 STATUS_RUNNING, STATUS_TOUCHDOWN, STATUS_COMPLETED, STATUS_DIVERGED = 0, 1, 2, 3

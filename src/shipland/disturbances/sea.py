@@ -29,6 +29,8 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from shipland.core.jit import STEP
+
 G = 9.81  #: gravity [m/s^2], the scenario default
 
 #: sea-state code -> (Hs [m], Tp [s]): WMO sea-state code heights with the most probable
@@ -385,6 +387,23 @@ def default_rao():
     return load_rao()
 
 
+@functools.lru_cache(maxsize=8)
+def _cached_rao(path, mtime_ns, size):
+    return load_rao(path)
+
+
+def rao_table(rao_file=""):
+    """The :class:`RaoTable` of a scenario's ``ship.spectral.rao_file`` ("" or None: the
+    packaged frigate), read once per file version (path, modification time, size)."""
+    if not rao_file:
+        return default_rao()
+    path = Path(rao_file)
+    if not path.is_file():
+        raise ValueError(f"rao_file = {str(path)!r}: no such file")
+    st = path.stat()
+    return _cached_rao(str(path.resolve()), st.st_mtime_ns, st.st_size)
+
+
 # ------------------------------------------------------------------------- ship motion
 @dataclass(frozen=True)
 class ShipMotion:
@@ -525,11 +544,9 @@ def spectral_ship(rng, *, sea_state_code=5, Hs=None, Tp=None, spectrum_name="jon
 
 
 # ------------------------------------------------------------------ Hermite evaluator
-#: compiled without numba's runtime, like the engine's controller steps: nothing here allocates
-_KERNEL_JIT = dict(cache=True, nogil=True, error_model="numpy", _nrt=False)
+KNOT_DT = 0.01  #: knot spacing of the engine's table [s] (100 Hz; Hermite error ~1e-10 of the peak)
 
-
-@numba.njit(**_KERNEL_JIT)
+@numba.njit(**STEP)
 def hermite(table, knot_dt, t):
     """(acc_heave, acc_roll, acc_pitch) at time t [s] from a :meth:`ShipMotion.knot_table`
     by cubic Hermite interpolation of the accelerations with the jerks as slopes.
@@ -557,7 +574,7 @@ def hermite(table, knot_dt, t):
     return a0, a1, a2
 
 
-@numba.njit(**_KERNEL_JIT)
+@numba.njit(**STEP)
 def hermite_many(table, knot_dt, t, out):
     """:func:`hermite` at each t[j], written into out[j, :3] (out: (len(t), 3))."""
     for j in range(t.shape[0]):

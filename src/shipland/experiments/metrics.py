@@ -75,6 +75,7 @@ def run_summary(result, i=0):
     out["peak_thrust_N"] = float(s[L.S_PEAK_TM])
     out["peak_torque_Nm"] = {a: float(s[L.S_PEAK_TAU_X + j]) for j, a in enumerate(AXES)}
     out["saturated_time_s"] = float(s[L.S_SAT_TIME])
+    out["wait_time_s"] = result.wait_time(i)  # held for a landing window (mission.timing)
     out["truth"] = result.truth_draws(i)  # the model error this run's controller did not know
     out["touchdown"] = result.touchdown(i)
     out["success"] = result.success(i) if out["touchdown"] else False

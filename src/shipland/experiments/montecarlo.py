@@ -55,13 +55,15 @@ from shipland.config.schema import ScenarioError
 from shipland.core import layout as L
 from shipland.sim.realize import DRAW_NAMES
 
-FORMAT = "shipland-montecarlo/2"
+FORMAT = "shipland-montecarlo/3"  # /3: deck state at touchdown and the wait time
 #: the truth draws of each run (model uncertainty the controller does not know)
 DRAW_FIELDS = DRAW_NAMES
+#: deck roll and pitch [rad] and the landing spot's vertical velocity [m/s] at touchdown
+DECK_FIELDS = ("deck_roll", "deck_pitch", "deck_heave_rate")
 FLOAT_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
-                "t_end_s") + DRAW_FIELDS
+                "t_end_s") + DECK_FIELDS + ("wait_s",) + DRAW_FIELDS
 FIELDS = ("run", "seed", "status", "success", "touchdown_time_s", "x", "y", "radius", "vz",
-          "phi", "theta", "psi", "t_end_s", "reason") + DRAW_FIELDS
+          "phi", "theta", "psi", "t_end_s", "reason") + DECK_FIELDS + ("wait_s",) + DRAW_FIELDS
 FINAL_STATUSES = ("touchdown", "completed", "timeout", "diverged", "left_envelope")
 TIMING_KEYS = ("runs_per_s", "timing")  # the only non-reproducible keys of summary.json
 RADII = (0.4, 0.45)  # m, Fig. 14: "available" radius (D1) and the landing requirement R
@@ -138,12 +140,15 @@ def result_rows(result, root_seed):
         td = result.touchdown(i)
         row = {"run": int(result.runs[i]), "seed": int(root_seed), "status": result.status(i),
                "success": bool(result.success(i)),
-               "t_end_s": float(result.summaries[i, L.S_T_END]), "reason": result.reason(i)}
+               "t_end_s": float(result.summaries[i, L.S_T_END]), "reason": result.reason(i),
+               "wait_s": result.wait_time(i)}
         if td is None:
-            row.update({f: None for f in FLOAT_FIELDS if f != "t_end_s"})
+            row.update({f: None for f in FLOAT_FIELDS if f not in ("t_end_s", "wait_s")})
         else:
             row.update(touchdown_time_s=td["time_s"], x=td["x"], y=td["y"], radius=td["radius"],
-                       vz=td["vz"], phi=td["phi"], theta=td["theta"], psi=td["psi"])
+                       vz=td["vz"], phi=td["phi"], theta=td["theta"], psi=td["psi"],
+                       deck_roll=td["deck_phi"], deck_pitch=td["deck_theta"],
+                       deck_heave_rate=td["deck_vz"])
         row.update(result.truth_draws(i))
         rows.append(row)
     return rows

@@ -7,7 +7,7 @@ seconds, and from then on forecasts ``horizon`` seconds ahead after every sample
 errors against the true future motion give the rms error per horizon (pooled over time and
 seeds). Returns data only (``shipland.plotting.seas`` draws it). Reproduce the docs figure:
 
-    python -m shipland.experiments.sea_prediction   # prints the table, writes docs/figures/
+    shipland seas prediction        # prints the table, writes docs/figures/sea_prediction_error.png
 """
 
 from dataclasses import dataclass, field
@@ -109,16 +109,3 @@ def table(study, horizons=(2.0, 5.0, 10.0)):
             lines.append(f"{ss}   {h:5.1f} s  {e[0]:8.3f}  {np.rad2deg(e[1]):9.3f}  "
                          f"{np.rad2deg(e[2]):10.3f}   ({r[0]:.2f}, {r[1]:.2f}, {r[2]:.2f})")
     return "\n".join(lines)
-
-
-def main():
-    from shipland.plotting.seas import plot_prediction_error
-
-    study = run()
-    print(table(study))
-    for p in plot_prediction_error(study, "docs/figures/sea_prediction_error.png", formats=("png",)):
-        print("wrote", p)
-
-
-if __name__ == "__main__":
-    main()

@@ -4,6 +4,13 @@ Definitions (all inertial unless noted): xi = xi_1 - xi_2, V = V_1 - R_t2 V_2,
 eta = eta_1 - eta_2 = [phi, theta, psi], eta_dot = R_r1 Omega_1 - R_r2 Omega_2,
 Omega = Omega_1 - R_r1^-1 R_r2 Omega_2 (helicopter body frame).
 
+Landing spot. The relative position and velocity are taken to a deck point at the lever
+arm r (ship body frame F_c, m) from the ship's CG: xi = xi_1 - (xi_2 + R_t2 r),
+V = V_1 - R_t2 (V_2 + Omega_2 x r), and its acceleration adds R_t2 (Omega_2_dot x r +
+Omega_2 x (Omega_2 x r)) (rigid-body kinematics). The paper's ship has r = 0 (its landing
+point is the CG), and with r = 0 every added term is an exact zero, so Eq. (7) is computed
+bit for bit as printed (docs/seas.md "Deck spot").
+
 Plant state layout (24): [xi_1, V_1, eta_1, Omega_1, xi_2, eta_2, V_2, Omega_2]
 (``shipland.core.layout.X_NAMES``).
 """
@@ -16,29 +23,41 @@ from shipland.models.rotations import R_r, R_r_inv, R_t, cross, matTvec, matvec
 
 
 @numba.njit(**INLINE)
-def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0):
+def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0, r=(0.0, 0.0, 0.0)):
     """xi_2_ddot = R_t2 (Omega_2 x V_2 + V_2_dot) [docs/corrections.md §2.5]; acc_body = [V_2_dot, Omega_2_dot].
 
     The ship state starts at index ``i0`` of ``x2`` and the accelerations at ``j0`` of
-    ``acc_body`` (a controller passes its measurement twice: ``(y, y, 12, Y_ACC)``).
+    ``acc_body`` (a controller passes its measurement twice: ``(y, y, 12, Y_ACC)``). With a
+    lever arm ``r`` (m, ship body frame) it is the acceleration of that deck point:
+    R_t2 (Omega_2 x V_2 + V_2_dot + Omega_2_dot x r + Omega_2 x (Omega_2 x r)); r = 0 adds
+    exact zeros.
     """
-    c = cross((x2[i0 + 9], x2[i0 + 10], x2[i0 + 11]), (x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]))
+    Om = (x2[i0 + 9], x2[i0 + 10], x2[i0 + 11])
+    c = cross(Om, (x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]))
+    a = cross((acc_body[j0 + 3], acc_body[j0 + 4], acc_body[j0 + 5]), r)
+    b = cross(Om, cross(Om, r))
     return matvec(R_t((x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])),
-                  (c[0] + acc_body[j0], c[1] + acc_body[j0 + 1], c[2] + acc_body[j0 + 2]))
+                  (c[0] + acc_body[j0] + (a[0] + b[0]), c[1] + acc_body[j0 + 1] + (a[1] + b[1]),
+                   c[2] + acc_body[j0 + 2] + (a[2] + b[2])))
 
 
 @numba.njit(**INLINE)
-def relative_state(x, out, j0=0):
+def relative_state(x, out, j0=0, r=(0.0, 0.0, 0.0)):
     """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state
-    x (24), written into out[j0:j0 + 12] (x may be the measurement y, out too)."""
+    x (24), written into out[j0:j0 + 12] (x may be the measurement y, out too), taken to the
+    deck point at the lever arm ``r`` (m, ship body frame) from the ship's CG (module
+    docstring; r = 0: the CG, Eq. (7) exactly)."""
     eta1 = (x[6], x[7], x[8])
     eta2 = (x[15], x[16], x[17])
-    V2i = matvec(R_t(eta2), (x[18], x[19], x[20]))
+    Rt2 = R_t(eta2)
+    w = cross((x[21], x[22], x[23]), r)
+    V2i = matvec(Rt2, (x[18] + w[0], x[19] + w[1], x[20] + w[2]))  # velocity of the spot
+    rs = matvec(Rt2, r)
     e1 = matvec(R_r(eta1), (x[9], x[10], x[11]))
     e2 = matvec(R_r(eta2), (x[21], x[22], x[23]))
     for i in range(3):
-        out[j0 + i] = x[i] - x[12 + i]  # Eq. (7): xi = xi_1 - xi_2
-        out[j0 + 3 + i] = x[3 + i] - V2i[i]  # Eq. (7): V = V_1 - R_t2 V_2
+        out[j0 + i] = x[i] - (x[12 + i] + rs[i])  # Eq. (7): xi = xi_1 - xi_2 (to the spot)
+        out[j0 + 3 + i] = x[3 + i] - V2i[i]  # Eq. (7): V = V_1 - R_t2 V_2 (to the spot)
         out[j0 + 6 + i] = x[6 + i] - x[15 + i]  # Eq. (7): eta = eta_1 - eta_2
         out[j0 + 9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2
 

@@ -7,6 +7,13 @@ amplitudes A_i and frequencies f_i: vartheta = 2 pi f, zeta = A vartheta^2
 (angles in rad). Ship body-frame velocities V_2 = [u2, v2, w2], Omega_2 = [p2, q2, r2].
 
 Ship state (12): [xi_2 (3, inertial), eta_2 (3), V_2 (3, body), Omega_2 (3, body)].
+
+Two ship models (``ship.model``, truth field ``ship_model``): ``SHIP_PAPER`` above, and
+``SHIP_SPECTRAL``, whose heave, roll and pitch follow an irregular sea through the hull's
+RAOs (``shipland.disturbances.sea``): the engine evaluates the wave accelerations of the CG
+heave and of the roll and pitch angles (zeta_ddot, phi_ddot, theta_ddot) at the RK4 stage
+times and passes them in (``wave``); :func:`spectral_rows` turns them into the body-frame
+rows of Eq. (6) so that the integrated ship has exactly those accelerations, at any speed.
 """
 
 from dataclasses import dataclass
@@ -16,8 +23,11 @@ import numba
 from shipland.core.jit import INLINE
 import numpy as np
 
-from shipland.models.rotations import R_r, R_t, matvec
+from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matTvec, matvec
 from shipland.core.vmath import sin3
+
+SHIP_PAPER, SHIP_SPECTRAL = 0, 1  #: ``ship.model`` (truth field ``ship_model``)
+SHIP_MODELS = {"paper": SHIP_PAPER, "spectral": SHIP_SPECTRAL}
 
 
 @dataclass(frozen=True)
@@ -65,14 +75,17 @@ def consistent_rates(zeta, vartheta, varrho):
 
 
 @numba.njit(**INLINE)
-def ship_accelerations(t, x2, p, i0=0):
+def ship_accelerations(t, x2, p, i0=0, wave=(0.0, 0.0, 0.0)):
     """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
 
     x2 = [xi_2, eta_2, V_2, Omega_2] (12), starting at index ``i0`` of ``x2`` (the plant
-    passes its 24-state with i0 = 12, avoiding a slice in the hot loop).
+    passes its 24-state with i0 = 12, avoiding a slice in the hot loop). ``wave``: the
+    spectral ship's (zeta_ddot, phi_ddot, theta_ddot) at t (unused by the paper's ship).
     """
     u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
     d = ship_disturbance(t, p)
+    if p.ship_model == SHIP_SPECTRAL:
+        return spectral_rows(x2, i0, p, d, wave)
     w = sin3(p.vartheta_1 * t + p.varrho_1, p.vartheta_2 * t + p.varrho_2,
              p.vartheta_3 * t + p.varrho_3)  # one SIMD call (models.vmath)
     return (
@@ -83,6 +96,60 @@ def ship_accelerations(t, x2, p, i0=0):
         p.zeta_3 * w[2] + d[4],  # Eq. (6): pitch
         ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
     )
+
+
+@numba.njit(**INLINE)
+def spectral_rows(x2, i0, p, d, wave):
+    """Eq. (6) of the spectral ship: surge, sway and yaw as the paper's (Fossen 3-DOF, Table 1);
+    heave, roll and pitch rows (w2, p2, q2)_dot chosen so that the inertial acceleration of
+    the CG is zeta_ddot + d_t3 vertically and the Euler angles have phi_ddot + d_s1 and
+    theta_ddot + d_s2, with (zeta_ddot, phi_ddot, theta_ddot) = ``wave`` (the seakeeping
+    motions are the CG heave in the steadily moving frame and the roll and pitch angles).
+
+    Vertical: e_z^T R_t2 (Omega_2 x V_2 + V_2_dot) = zeta_ddot (the derivative of
+    xi_2_dot = R_t2 V_2), solved for w2_dot. Angles: eta_2_ddot = R_r_dot Omega_2 +
+    R_r Omega_2_dot (first two rows), solved for q2_dot, then p2_dot. Exact at any speed
+    and angle; the small-angle shortcut w2_dot = zeta_ddot would add the heave u2 theta_2
+    of the pitched surge velocity (0.16 m/s rms at 15 kn, SS5).
+    """
+    u2, v2, w2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]
+    Om = (x2[i0 + 9], x2[i0 + 10], x2[i0 + 11])
+    eta = (x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])
+    r2 = Om[2]
+    u_dot = (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11  # Eq. (6)
+    v_dot = -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22  # Eq. (6)
+    r_dot = ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33  # Eq. (6)
+    c = cross(Om, (u2, v2, w2))
+    R = R_t(eta)
+    w_dot = (wave[0] + d[2] - R[2][0] * (c[0] + u_dot) - R[2][1] * (c[1] + v_dot)) / R[2][2] - c[2]
+    W = R_r(eta)
+    g = matvec(R_r_dot(eta, matvec(W, Om)), Om)
+    # rows 1-2 of eta_ddot = g + W Omega_dot, W = [[1, sf tt, cf tt], [0, cf, -sf], ...]
+    q_dot = (wave[2] + d[4] - g[1] - W[1][2] * r_dot) / W[1][1]
+    p_dot = wave[1] + d[3] - g[0] - W[0][1] * q_dot - W[0][2] * r_dot
+    return u_dot, v_dot, w_dot, p_dot, q_dot, r_dot
+
+
+def spectral_initial_state(x2, disp, rates):
+    """The spectral ship's initial state (12, numpy, in place on a copy): the mean state x2
+    (from ``[initial]``) plus the wave motion at t = 0, disp = (heave, roll, pitch) [m, rad]
+    and rates = their time derivatives, so that the integrated ship follows the analytic
+    sum from the start: xi_2z += heave, phi_2 += roll, theta_2 += pitch; the inertial
+    velocity R_t2 V_2 gains the heave rate vertically; the Euler rates R_r2 Omega_2 gain the
+    roll and pitch rates."""
+    x = np.array(x2, dtype=float)
+    v_i = np.array(matvec(R_t((x[3], x[4], x[5])), (x[6], x[7], x[8])))
+    e_d = np.array(matvec(R_r((x[3], x[4], x[5])), (x[9], x[10], x[11])))
+    x[2] += disp[0]
+    x[3] += disp[1]
+    x[4] += disp[2]
+    eta = (x[3], x[4], x[5])
+    v_i[2] += rates[0]
+    e_d[0] += rates[1]
+    e_d[1] += rates[2]
+    x[6:9] = matTvec(R_t(eta), (v_i[0], v_i[1], v_i[2]))
+    x[9:12] = matvec(R_r_inv(eta), (e_d[0], e_d[1], e_d[2]))
+    return x
 
 
 @numba.njit(**INLINE)
@@ -100,13 +167,13 @@ def ship_disturbance(t, p):
 
 
 @numba.njit(**INLINE)
-def ship_rhs(t, x2, p, out, i0=0):
+def ship_rhs(t, x2, p, out, i0=0, wave=(0.0, 0.0, 0.0)):
     """Derivative of the 12-element ship state [Eqs. 5, 6] held at x2[i0:i0 + 12],
-    written into out[i0:i0 + 12]."""
+    written into out[i0:i0 + 12]; ``wave``: see :func:`ship_accelerations`."""
     eta2 = (x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])
     v = matvec(R_t(eta2), (x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]))  # Eq. (5): xi_2_dot = R_t2 V_2
     e = matvec(R_r(eta2), (x2[i0 + 9], x2[i0 + 10], x2[i0 + 11]))  # Eq. (5): eta_2_dot = R_r2 Omega_2
-    acc = ship_accelerations(t, x2, p, i0)
+    acc = ship_accelerations(t, x2, p, i0, wave)
     for i in range(3):
         out[i0 + i] = v[i]
         out[i0 + 3 + i] = e[i]

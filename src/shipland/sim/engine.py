@@ -7,8 +7,9 @@ batch over threads. A single run is a batch of one.
 Per step k (t = k h):
 1. every ``ctrl_every`` steps the controller samples y = [x, ship accelerations]
    (optionally delayed and noisy) and updates u; u is held until the next sample (ZOH);
-2. the disturbance w (steady wind, gust, turbulence sample) is evaluated at t and
-   held over the step;
+2. the disturbance w (steady wind and gust at the RK4 stage times, turbulence sample and
+   fault torque held) and, for the spectral ship, the wave accelerations of its heave,
+   roll and pitch at the stage times (the run's Hermite knot table ``sea``);
 3. RK4 advances helicopter and ship together;
 4. the run ends with a status on touchdown, non-finite state, leaving the
    envelope, or at the end of the duration.
@@ -27,6 +28,7 @@ import numpy as np
 from numba.core.registry import CPUDispatcher as Dispatcher
 
 from shipland.control.cascade import builtin_control
+from shipland.disturbances.sea import hermite
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind3
 from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_state
@@ -35,20 +37,22 @@ from shipland.models.ship import ship_accelerations, ship_rhs
 from shipland.core.layout import (
     INFO_DISTANCE, L_PHASE, L_REL, L_T, L_TRUE_D, L_U, L_W, L_X, L_DIAG, MISSION_APPROACH, N_X,
     N_Y, PHASE_APPROACH, S_INFO, S_PEAK_TAU_X, S_PEAK_TM, S_SAT_TIME, S_STATUS, S_T_END,
-    S_T_SWITCH, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X, S_TD_Y, STATUS_COMPLETED, STATUS_DIVERGED,
+    S_T_SWITCH, S_TD_DECK_PHI, S_TD_DECK_THETA, S_TD_DECK_VZ, S_TD_PHI, S_TD_T, S_TD_VZ, S_TD_X,
+    S_TD_Y, S_WAIT, STATUS_COMPLETED, STATUS_DIVERGED,
     STATUS_LEFT_ENVELOPE, STATUS_RUNNING, STATUS_TIMEOUT, STATUS_TOUCHDOWN, Y_ACC, Y_REL,
 )
 
 
 @numba.njit(**INLINE)
 def plant_rhs(t, x, u, w, p, out):
-    """Truth plant: helicopter (Eq. 3) and ship (Eqs. 5, 6); x (24), u (7), w (6).
+    """Truth plant: helicopter (Eq. 3) and ship (Eqs. 5, 6); x (24), u (7), w (9).
 
     u = [T_m, T_t, a_s, b_s, Pi_1 (3)]: the last three are the designed translational
-    acceleration, used only in the ideal-outer-loop mode.
+    acceleration, used only in the ideal-outer-loop mode. w = [d_f (3), d_tau (3), the
+    spectral ship's wave accelerations (zeta_ddot, phi_ddot, theta_ddot)] at time t.
     """
     helicopter_rhs(t, x, u, w, p, out)  # reads x[0:12], writes out[0:12]
-    ship_rhs(t, x, p, out, 12)
+    ship_rhs(t, x, p, out, 12, (w[6], w[7], w[8]))
 
 
 def specialise(pyfunc, **bind):
@@ -151,21 +155,38 @@ def turbulence_sample(k, pt, turb):
 
 
 @numba.njit(**INLINE)
-def disturbance3(t, h, k, pt, turb, dtau):
-    """External disturbance w at the RK4 stage times t, t + h/2, t + h of step k.
+def wave_at(t, pt, sea):
+    """The spectral ship's wave accelerations (zeta_ddot [m/s^2], phi_ddot, theta_ddot
+    [rad/s^2]) at time t from the run's knot table ``sea`` (``disturbances.sea.hermite``);
+    zeros for the paper's ship (an empty table)."""
+    if sea.shape[0] == 0:
+        return 0.0, 0.0, 0.0
+    return hermite(sea, pt.knot_dt, t)
+
+
+@numba.njit(**INLINE)
+def spot(p):
+    """The lever arm (m, ship body frame) from the ship's CG to the landing spot."""
+    return p.r_spot_x, p.r_spot_y, p.r_spot_z
+
+
+@numba.njit(**INLINE)
+def disturbance3(t, h, k, pt, turb, dtau, sea):
+    """Exogenous input w (9) at the RK4 stage times t, t + h/2, t + h of step k.
 
     The Sec. 5 steady-plus-cosine profile and the optional 1-cosine gust are smooth
     functions of time and are evaluated at each stage (RK4 keeps its fourth order); the
     turbulence sample (:func:`turbulence_sample`) and the actuator-fault torque ``dtau``
-    are held over the step.
+    are held over the step. w[6:9]: the spectral ship's wave accelerations at each stage
+    (:func:`wave_at`, a smooth Hermite interpolant).
     """
     tm, t1 = t + 0.5 * h, t + h
     W = steady_wind3(t, tm, t1, pt.wind_base, pt.wind_c1, pt.wind_c2, pt.wind_c3, pt.wind_omega)
     A, D, T0 = pt.gust_amplitude, pt.gust_duration, pt.gust_start
     tb = turbulence_sample(k, pt, turb)
-    return (_wind(W[0], one_minus_cosine_gust(t, A, D, T0), tb, dtau, pt),
-            _wind(W[1], one_minus_cosine_gust(tm, A, D, T0), tb, dtau, pt),
-            _wind(W[2], one_minus_cosine_gust(t1, A, D, T0), tb, dtau, pt))
+    return (_wind(W[0], one_minus_cosine_gust(t, A, D, T0), tb, dtau, pt) + wave_at(t, pt, sea),
+            _wind(W[1], one_minus_cosine_gust(tm, A, D, T0), tb, dtau, pt) + wave_at(tm, pt, sea),
+            _wind(W[2], one_minus_cosine_gust(t1, A, D, T0), tb, dtau, pt) + wave_at(t1, pt, sea))
 
 
 @numba.njit(**INLINE)
@@ -199,20 +220,21 @@ def true_lumped_disturbances(x, u, w, p, out):
 
 
 @numba.njit(**INLINE)
-def measure(t, x, p, noise, k_ctrl, y):
-    """Measurement y = [x (24), ship body accelerations (6), relative state (12)], with
-    optional sensor noise on the helicopter position, velocity and attitude (one noise
-    row per control sample), so the relative measurement carries the noise too."""
+def measure(t, x, p, noise, k_ctrl, y, sea):
+    """Measurement y = [x (24), ship body accelerations (6), relative state (12) to the
+    landing spot], with optional sensor noise on the helicopter position, velocity and
+    attitude (one noise row per control sample), so the relative measurement carries the
+    noise too. ``sea``: the spectral ship's knot table (empty for the paper's ship)."""
     for i in range(N_X):
         y[i] = x[i]
     if noise.shape[0] > 0:
         k = min(k_ctrl, noise.shape[0] - 1)
         for i in range(9):
             y[i] += noise[k, i]
-    acc = ship_accelerations(t, x, p, 12)
+    acc = ship_accelerations(t, x, p, 12, wave_at(t, p, sea))
     for i in range(6):
         y[Y_ACC + i] = acc[i]
-    relative_state(y, y, Y_REL)  # reads y[:N_X], writes y[Y_REL:Y_REL + 12]
+    relative_state(y, y, Y_REL, spot(p))  # reads y[:N_X], writes y[Y_REL:Y_REL + 12]
 
 
 @numba.njit(**INLINE)
@@ -231,11 +253,11 @@ def state_event(x, p):
 
 
 @numba.njit(**STEP)
-def sample(t, x, pt, noise, k_ctrl, ybuf, y):
+def sample(t, x, pt, noise, k_ctrl, ybuf, y, sea):
     """The controller's sample at t: the measurement (:func:`measure`) delayed by
     ``pt.delay_steps`` control samples (ring buffer ``ybuf`` of delay + 1 rows; before the
     first delayed sample exists the first one is repeated)."""
-    measure(t, x, pt, noise, k_ctrl, y)
+    measure(t, x, pt, noise, k_ctrl, y, sea)
     delay = pt.delay_steps
     if delay > 0:  # row indices, no views
         r = k_ctrl % (delay + 1)
@@ -248,19 +270,19 @@ def sample(t, x, pt, noise, k_ctrl, ybuf, y):
 
 @numba.njit(**INLINE)
 def touched_down(x, pt, rel):
-    """Touchdown geometry: the true relative height is at most ``mission.z_touchdown``
-    (``rel`` receives the relative state of x)."""
-    relative_state(x, rel)
+    """Touchdown geometry: the true relative height of the landing spot is at most
+    ``mission.z_touchdown`` (``rel`` receives the relative state of x)."""
+    relative_state(x, rel, 0, spot(pt))
     return rel[2] <= pt.z_td
 
 
 @numba.njit(**STEP)
-def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, summary, work):
+def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, sea, log_every, log, n_log, summary, work):
     """Steps k0 .. k0+n-1 of a run with the rotor inputs ``u`` held (ZOH): the one plant
     step of the engine's loop and of the gym environment.
 
     Per step k (t = t0 + k h): the applied inputs (actuator faults) and the disturbance at
-    the RK4 stage times (:func:`disturbance3`); a log row every ``log_every`` steps; the events
+    the RK4 stage times (:func:`disturbance3`, with the spectral ship's knot table ``sea``); a log row every ``log_every`` steps; the events
     (the initial state at k = 0, touchdown, the end of the duration at k = n_steps); RK4;
     divergence and the envelope. ``u`` (7) is [T_m, T_t, a_s, b_s, Pi_1 (3)]; ``out`` the
     controller output (phase, arming and diagnostics are read). Returns (status, info,
@@ -274,9 +296,9 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
         for i in range(7):
             ua[i] = u[i]
         dtau = apply_faults(t, ua, pt)
-        w, w_m, w_1 = disturbance3(t, h, k, pt, turb, dtau)
+        w, w_m, w_1 = disturbance3(t, h, k, pt, turb, dtau, sea)
         if log_every > 0 and k % log_every == 0 and n_log < log.shape[0]:
-            relative_state(x, rel)
+            relative_state(x, rel, 0, spot(pt))
             row = log[n_log]
             row[L_T] = t
             row[L_PHASE] = out.phase
@@ -304,6 +326,9 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, log_every, log, n_log, s
             summary[S_TD_VZ] = rel[5]
             for i in range(3):
                 summary[S_TD_PHI + i] = rel[6 + i]
+            summary[S_TD_DECK_PHI] = x[15]      # deck roll and pitch
+            summary[S_TD_DECK_THETA] = x[16]
+            summary[S_TD_DECK_VZ] = x[5] - rel[5]  # the spot's vertical velocity (inertial)
             return STATUS_TOUCHDOWN, -1, k, n_log, t
         if k == n_steps:
             return STATUS_RUNNING, -1, k + 1, n_log, t
@@ -333,13 +358,14 @@ def log_diagnostics(row, out, u, pt):
         row[L_DIAG + 9 + i] = out.s[i]
 
 
-def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_every,
+def _run_one(t0, x0, c, pt, pn, user, turb, sea, noise, n_steps, h, ctrl_every, log_every,
              log, summary, work, ybuf, out):
     """Integrate one run; fills ``log`` (rows at log_every) and ``summary`` (N_S).
 
     The controller sees the nominal record ``pn``, the user-gains record ``user`` and its
     measurement; it writes its output record ``out`` and keeps its own state in ``c``.
-    The plant runs on the truth record ``pt``. ``work`` (N_WORK, N_Y) and ``ybuf``
+    The plant runs on the truth record ``pt`` (with the spectral ship's knot table ``sea``,
+    empty for the paper's ship). ``work`` (N_WORK, N_Y) and ``ybuf``
     (delay + 1, N_Y) are scratch arrays of the batch loop. Compiled without numba's
     runtime (``core.jit.STEP``): the step loop allocates nothing and its array views cost
     no reference counting.
@@ -353,6 +379,7 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
     summary[S_STATUS] = STATUS_RUNNING
     summary[S_PEAK_TM] = 0.0
     summary[S_SAT_TIME] = 0.0
+    summary[S_WAIT] = 0.0
     for j in range(3):
         summary[S_PEAK_TAU_X + j] = 0.0
     T_s = h * ctrl_every
@@ -363,7 +390,7 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
     while k <= n_steps:
         # -- digital controller (ZOH): sample, control, hold -------------------------------
         t = t0 + k * h
-        sample(t, x, pt, noise, k // ctrl_every, ybuf, y)
+        sample(t, x, pt, noise, k // ctrl_every, ybuf, y, sea)
         control(t, c, y, pn, user, out)  # noqa: F821 (bound by specialise)
         for i in range(4):
             u[i] = out.u[i]
@@ -373,12 +400,14 @@ def _run_one(t0, x0, c, pt, pn, user, turb, noise, n_steps, h, ctrl_every, log_e
             summary[S_T_SWITCH] = t
         if out.saturated:
             summary[S_SAT_TIME] += T_s
+        if out.holding:  # waiting for a landing window (mission.timing = "quiescent")
+            summary[S_WAIT] += T_s
         summary[S_PEAK_TM] = max(summary[S_PEAK_TM], abs(u[0]))
         tau = tau_gamma_of(u, pt)
         for j in range(3):
             summary[S_PEAK_TAU_X + j] = max(summary[S_PEAK_TAU_X + j], abs(tau[j]))
         status, info, k, n_log, t_end = advance(k, min(ctrl_every, n_steps + 1 - k), t0, h,
-                                                n_steps, x, u, out, pt, turb, log_every, log,
+                                                n_steps, x, u, out, pt, turb, sea, log_every, log,
                                                 n_log, summary, work)
         if status != STATUS_RUNNING:
             summary[S_INFO] = info
@@ -406,12 +435,13 @@ def reset_control_out(out):
     out.phase = PHASE_APPROACH
     out.touchdown_armed = True
     out.saturated = False
+    out.holding = False
 
 
 N_WORK = 13  # rows of the per-run scratch array of _run_one
 
 
-def _run_batch(t0, X0, C, PT, pn, user, turb, noise, n_steps, h, ctrl_every, log_every,
+def _run_batch(t0, X0, C, PT, pn, user, turb, sea, noise, n_steps, h, ctrl_every, log_every,
                logs, summaries, n_logged, outs):
     """Runs i = 0..n-1 of a batch, one after another; logs may have 0 rows (no logging).
 
@@ -420,7 +450,7 @@ def _run_batch(t0, X0, C, PT, pn, user, turb, noise, n_steps, h, ctrl_every, log
     work = np.empty((N_WORK, N_Y))
     for i in range(X0.shape[0]):
         ybuf = np.empty((PT[i].delay_steps + 1, N_Y))
-        n_logged[i] = run_one(t0, X0[i], C[i], PT[i], pn, user, turb[i], noise[i], n_steps, h,  # noqa: F821 (bound by specialise)
+        n_logged[i] = run_one(t0, X0[i], C[i], PT[i], pn, user, turb[i], sea[i], noise[i], n_steps, h,  # noqa: F821 (bound by specialise)
                               ctrl_every, log_every, logs[i], summaries[i], work, ybuf, outs[i])
 
 

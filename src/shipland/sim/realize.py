@@ -1,10 +1,11 @@
 """Per-run realisations: seeds, the truth record with this run's uncertainty draws, the
-initial state, turbulence and sensor noise.
+initial state, turbulence, sensor noise and the spectral ship's sea.
 
 Randomness: run ``i`` of root seed ``S`` gets ``SeedSequence(S, spawn_key=(i,))``, the
 same child as ``SeedSequence(S).spawn(N)[i]`` for any N. Its children are the
-independent streams for waves, turbulence, sensor noise, dispersion and ship
-disturbances. So run i is identical whatever the batch size, chunking or workers.
+independent streams for waves (the paper's phases), turbulence, sensor noise, dispersion,
+ship disturbances and the spectral sea (frequency jitter and phases of its components).
+So run i is identical whatever the batch size, chunking or workers.
 
 Truth and nominal: the ``helicopter`` section is the nominal model. The uncertainty draws
 of ``[dispersion]`` multiply fields of the **truth** record only (``TRUTH_DRAWS``); the
@@ -14,11 +15,15 @@ returned with it, under the names ``DRAW_NAMES``, and recorded with the run.
 
 import numpy as np
 
-from shipland.config.scenario import to_state
+from shipland.config.scenario import encounter_speed, to_state
+from shipland.disturbances import sea
 from shipland.disturbances.turbulence import turbulence_realization
+from shipland.models.ship import spectral_initial_state
 from shipland.sim.records import pack_truth, set_phases
 
-STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP = range(5)
+# (spawning more children leaves the first ones unchanged: SeedSequence.spawn)
+STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP, STREAM_SEA = range(6)
+N_STREAMS = 6
 
 #: (dispersion key, truth fields each multiplied by its own factor 1 + U(-1, 1) pct/100),
 #: in the order they are drawn
@@ -33,21 +38,54 @@ def run_seed(root_seed, run):
     return np.random.SeedSequence(int(root_seed), spawn_key=(int(run),))
 
 
+def _streams(run, root_seed):
+    return [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(N_STREAMS)]
+
+
+def _motion(sc, rng):
+    sp = sc.ship.spectral
+    Hs, Tp = sp.hs_tp()
+    return sea.spectral_ship(rng, Hs=Hs, Tp=Tp, spectrum_name=sp.spectrum, gamma=sp.gamma,
+                             n_components=sp.components, speed=encounter_speed(sc),
+                             heading_deg=sp.heading_deg, rao=sea.rao_table(sp.rao_file))
+
+
+def ship_motion(sc, run, root_seed=None):
+    """The spectral ship's wave motion of run ``run`` (``disturbances.sea.ShipMotion``, about
+    the CG; ``.deck_spot(lever_arm)`` for the landing spot): the same draws as
+    :func:`realize`, so the analytic sums of a simulated run can be rebuilt from its seed."""
+    if sc.ship.model != "spectral":
+        raise ValueError(f"ship.model = {sc.ship.model!r}: only the spectral ship has a wave motion")
+    root_seed = sc.sim.seed if root_seed is None else root_seed
+    return _motion(sc, _streams(run, root_seed)[STREAM_SEA])
+
+
 def realize(sc, run, root_seed=None, base=None):
-    """Per-run kernel inputs: (truth record, x0, turbulence (n, 6), noise (n, 9), draws).
+    """Per-run kernel inputs: (truth record, x0, turbulence (n, 6), noise (n, 9), draws,
+    sea (n_knots, 6)).
 
     ``base``: ``pack_truth(sc)`` if the caller already has it (a batch packs it once).
     ``draws``: float64 array of this run's truth draws, in the order of ``DRAW_NAMES``
-    (all 1 without uncertainty).
+    (all 1 without uncertainty). ``sea``: the spectral ship's knot table
+    (``ShipMotion.knot_table``: wave accelerations and jerks of heave, roll and pitch every
+    ``disturbances.sea.KNOT_DT`` over the run; memory O(duration x 100 Hz)), empty (0, 6) for
+    the paper's ship.
     """
     root_seed = sc.sim.seed if root_seed is None else root_seed
-    streams = [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(5)]
+    streams = _streams(run, root_seed)
     varrho = (streams[STREAM_WAVES].uniform(0.0, 2 * np.pi, 3) if sc.ship.random_phases
               else np.array(sc.ship.phases, dtype=float))
     ship_phases = streams[STREAM_SHIP].uniform(0.0, 2 * np.pi, 6)
     pt = (pack_truth(sc) if base is None else base).copy()
     set_phases(pt, varrho, ship_phases)
     x0 = to_state(sc, varrho)[0]
+    if sc.ship.model == "spectral":
+        motion = _motion(sc, streams[STREAM_SEA])
+        disp, rates = motion.initial_conditions()
+        x0[12:24] = spectral_initial_state(x0[12:24], disp, rates)
+        knots = motion.knot_table(sc.sim.duration, sea.KNOT_DT, margin=1.0)
+    else:
+        knots = np.zeros((0, 6))
     d = sc.dispersion
     g = streams[STREAM_DISPERSION]
     x0[0:3] += g.normal(0.0, 1.0, 3) * d.initial_position_std
@@ -74,4 +112,4 @@ def realize(sc, run, root_seed=None, base=None):
         noise = streams[STREAM_NOISE].standard_normal((n, 9)) * std
     else:
         noise = np.zeros((0, 9))
-    return pt, x0, turb, noise, np.array(draws, dtype=float)
+    return pt, x0, turb, noise, np.array(draws, dtype=float), knots

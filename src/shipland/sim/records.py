@@ -20,8 +20,11 @@ from dataclasses import fields
 
 import numpy as np
 
-from shipland.config.scenario import HelicopterSpec, ShipSpec
+from shipland.config.scenario import HelicopterSpec, ShipSpec, lever_arm
+from shipland.control.cascade import predictor_layout
 from shipland.core import layout as L
+from shipland.disturbances.sea import KNOT_DT
+from shipland.models.ship import SHIP_MODELS
 
 F8, I8, B1 = np.float64, np.int64, np.bool_
 
@@ -33,6 +36,8 @@ _TRUTH = (
     [(n, F8) for n in HELI_FIELDS]
     + [(n, F8) for n in SHIP_FIELDS]
     + [(f"{q}_{i}", F8) for q in ("zeta", "vartheta", "varrho") for i in (1, 2, 3)]
+    + [("ship_model", I8), ("knot_dt", F8)]    # paper / spectral; knot spacing of the sea table
+    + [(f"r_spot_{a}", F8) for a in "xyz"]     # landing spot from the ship's CG (ship frame)
     + [(n, F8) for n in ("d_t1", "d_t2", "d_t3", "d_s1", "d_s2", "d_s3", "dship_omega")]
     + [(f"dship_phase_{i}", F8) for i in range(1, 7)]
     + [(n, F8) for n in ("wind_base", "wind_c1", "wind_c2", "wind_c3", "wind_omega",
@@ -62,6 +67,13 @@ _NOMINAL = (
     + [(n, F8) for n in ("ft_gamma", "ft_rho", "asmc_phi", "asmc_gamma_k", "asmc_k0",
                          "t_switch", "hover_pos_tol", "hover_vel_tol", "hover_att_tol")]
     + [(f"u_open_{i}", F8) for i in range(4)]
+    + [(f"r_spot_{a}", F8) for a in "xyz"]     # the landing spot the controller aims at
+    # quiescent-period timing (mission.timing) and its deck-motion predictor
+    + [("timing", I8), ("q_timeout_action", I8), ("pred_order", I8), ("pred_every", I8),
+       ("pred_warmup", I8), ("q_n_window", I8), ("pred_offset", I8), ("pred_stride", I8),
+       ("pred_buf", I8)]
+    + [(n, F8) for n in ("pred_dt", "pred_lambda", "pred_p0", "pred_trace_max", "q_max_roll",
+                         "q_max_pitch", "q_max_heave_rate", "q_timeout")]
 )
 TRUTH_DTYPE = np.dtype(_TRUTH)
 NOMINAL_DTYPE = np.dtype(_NOMINAL)
@@ -96,6 +108,11 @@ def pack_truth(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
         r[name] = v
     r["dship_omega"] = s.disturbance_omega
     set_phases(r, varrho, ship_phases)
+    r["ship_model"] = SHIP_MODELS[s.model]
+    r["knot_dt"] = KNOT_DT
+    r["r_spot_x"], r["r_spot_y"], r["r_spot_z"] = lever_arm(sc)
+    if s.model == "spectral" and s.spectral.speed is not None:
+        r["T_x"] = s.d_11 * s.spectral.speed  # steady surge = the encounter speed
     r["wind_base"] = w.steady
     r["wind_c1"], r["wind_c2"], r["wind_c3"] = w.cosine
     r["wind_omega"] = w.omega
@@ -171,7 +188,32 @@ def pack_nominal(sc):
         u_open = hover_trim(r)[0]  # the trim of the nominal model: what the controller knows
     for i in range(4):
         r[f"u_open_{i}"] = u_open[i]
+    r["r_spot_x"], r["r_spot_y"], r["r_spot_z"] = lever_arm(sc)
+    pack_quiescent(r, sc)
     return r
+
+
+def pack_quiescent(r, sc):
+    """The quiescent-period timing fields of a nominal record (``control.cascade``)."""
+    from shipland.control import deck_predictor as dp
+
+    mi, dpr = sc.mission, sc.control.deck_predictor
+    r["timing"] = L.TIMINGS[mi.timing]
+    r["q_timeout_action"] = L.TIMEOUT_ACTIONS[mi.quiescent_timeout_action]
+    r["q_timeout"] = mi.quiescent_timeout_s
+    r["q_max_roll"] = math.radians(mi.quiescent_max_roll_deg)
+    r["q_max_pitch"] = math.radians(mi.quiescent_max_pitch_deg)
+    r["q_max_heave_rate"] = mi.quiescent_max_heave_rate
+    r["pred_dt"] = 1.0 / dpr.rate_hz
+    r["pred_every"] = max(1, int(round(sc.sim.control_rate_hz / dpr.rate_hz)))
+    r["pred_order"] = dpr.order
+    r["pred_lambda"] = dpr.forgetting
+    r["pred_p0"] = dp.DEFAULT_P0
+    r["pred_trace_max"] = dp.default_trace_max(dpr.order, dp.DEFAULT_P0)
+    r["pred_warmup"] = max(dpr.order, int(math.ceil(dpr.warmup_s * dpr.rate_hz - 1e-9)))
+    r["q_n_window"] = max(1, int(math.ceil(mi.quiescent_window_s * dpr.rate_hz - 1e-9)))
+    off, stride, buf, _ = predictor_layout(dpr.order, int(r["q_n_window"]))
+    r["pred_offset"], r["pred_stride"], r["pred_buf"] = off, stride, buf
 
 
 def user_dtype(table):

@@ -54,14 +54,23 @@ class SimResult:
         return ""
 
     def touchdown(self, i=0):
-        """Touchdown record or None: time, relative x, y, radius, sink rate, relative attitude."""
+        """Touchdown record or None: time, relative x, y, radius, sink rate, relative attitude
+        (to the landing spot), and the deck's roll, pitch [rad] and the spot's vertical
+        velocity [m/s] (``deck_phi``, ``deck_theta``, ``deck_vz``)."""
         s = self.summaries[i]
         if s[L.S_STATUS] != L.STATUS_TOUCHDOWN:
             return None
         x, y = float(s[L.S_TD_X]), float(s[L.S_TD_Y])
         return {"time_s": float(s[L.S_TD_T]), "x": x, "y": y, "radius": float(np.hypot(x, y)),
                 "vz": float(s[L.S_TD_VZ]), "phi": float(s[L.S_TD_PHI]),
-                "theta": float(s[L.S_TD_THETA]), "psi": float(s[L.S_TD_PSI])}
+                "theta": float(s[L.S_TD_THETA]), "psi": float(s[L.S_TD_PSI]),
+                "deck_phi": float(s[L.S_TD_DECK_PHI]), "deck_theta": float(s[L.S_TD_DECK_THETA]),
+                "deck_vz": float(s[L.S_TD_DECK_VZ])}
+
+    def wait_time(self, i=0):
+        """Time run i's controller held for a landing window [s] (``out.holding``; 0 with
+        ``mission.timing = "ready"``)."""
+        return float(self.summaries[i, L.S_WAIT])
 
     def success(self, i=0):
         """Touchdown within the success radius, sink rate and attitude limits."""

@@ -1,7 +1,7 @@
 """``simulate``: scenario -> per-run realisations -> compiled engine (threads) -> SimResult.
 
 Every run of a batch gets its own truth record (``realize``: the uncertainty draws, wave
-and ship phases, turbulence, noise); the controller of every run gets the one nominal
+and ship phases, turbulence, noise, the spectral ship's sea); the controller of every run gets the one nominal
 record of the scenario (``records.pack_nominal``) and the ``[control.user]`` record.
 """
 
@@ -13,6 +13,7 @@ import numpy as np
 
 from shipland.config.scenario import from_dict, is_validated
 from shipland.config.schema import to_dict
+from shipland.control.cascade import builtin_state_size
 from shipland.core import layout as L
 from shipland.sim.engine import batch_kernel, python_reference
 from shipland.sim.realize import DRAW_NAMES, realize, run_seed  # noqa: F401 (run_seed: API)
@@ -59,13 +60,16 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
     # run 0 here: its input lengths (every run of a scenario has the same) size the arrays,
     # and a bad input raises before any worker starts
     first = (realize(sc, runs[0], root_seed, base) if N else
-             (base, None, np.zeros((0, 6)), np.zeros((0, 9)), np.ones(len(DRAW_NAMES))))
+             (base, None, np.zeros((0, 6)), np.zeros((0, 9)), np.ones(len(DRAW_NAMES)),
+              np.zeros((0, 6))))
     PT = new_record(TRUTH_DTYPE, N)
     X0 = np.zeros((N, L.N_X))
     turb = np.zeros((N,) + first[2].shape)
     noise = np.zeros((N,) + first[3].shape)
     draws = np.ones((N, len(DRAW_NAMES)))
-    C = np.zeros((N, L.N_C))
+    sea = np.zeros((N,) + first[5].shape)
+    # the built-in controller with quiescent timing keeps its deck-motion predictor in c
+    C = np.zeros((N, L.N_C if controller is not None else builtin_state_size(pn)))
     outs = np.zeros(N, dtype=L.CONTROL_OUT_DTYPE)
     n_steps, h = sc.n_steps, sc.sim.dt
     log_every = sc.log_every if log else 0
@@ -93,9 +97,9 @@ def simulate(scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, 
                 return
             b = min(a + _BLOCK, N)
             for i in range(a, b):
-                PT[i], X0[i], turb[i], noise[i], draws[i] = (
+                PT[i], X0[i], turb[i], noise[i], draws[i], sea[i] = (
                     first if i == 0 else realize(sc, runs[i], root_seed, base))
-            kernel(0.0, X0[a:b], C[a:b], PT[a:b], pn, user, turb[a:b], noise[a:b], n_steps, h,
+            kernel(0.0, X0[a:b], C[a:b], PT[a:b], pn, user, turb[a:b], sea[a:b], noise[a:b], n_steps, h,
                    sc.ctrl_every, log_every, logs[a:b], summaries[a:b], n_logged[a:b], outs[a:b])
 
     k = 1 if backend == "python" else min(N, threads or default_threads())  # GIL: no gain
