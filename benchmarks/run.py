@@ -5,6 +5,9 @@
 Keys:
 * ``single_run_s``: median wall time of one compiled 20 s simulation (1 kHz RK4, truth
   plant, sea state 2, turbulence, fixed-time controller at 1 kHz), compile excluded;
+* ``single_run_spectral_s``: the same run over the spectral ship (``ship.model =
+  "spectral"``, 64 wave components, sea state 5, realisation of its sea included), timed
+  interleaved with ``single_run_s``; ``spectral_over_paper`` is their ratio (target <= 1.5);
 * ``realtime_factor``: simulated seconds per wall second of one run;
 * ``mc_runs_per_s``: Monte-Carlo throughput of 20 s runs on all cores (no time-series log);
 * ``numpy_reference_s_per_sim_s``: the *same* step run as plain Python/numpy in this
@@ -37,6 +40,7 @@ import time
 
 SCENARIO = "rpc"
 SETS = ["sim.duration=20"]
+SPECTRAL_SETS = SETS + ['ship.model="spectral"', "ship.spectral.components=64"]
 
 CHILD = """
 import time, sys
@@ -71,18 +75,24 @@ def main():
     from shipland.sim.simulate import default_threads, simulate
 
     sc = load_scenario(SCENARIO, SETS)
+    sc_sea = load_scenario(SCENARIO, SPECTRAL_SETS)
     simulate(sc, log=False, threads=1)  # compile / load the cache
+    simulate(sc_sea, log=False, threads=1)
     calls = math_calls_per_step(load_scenario(SCENARIO, ["sim.duration=0.05" if args.quick else "sim.duration=0.3"]))
     simd_calls = calls.pop("simd_calls", 0.0)
     n_calls = sum(calls.values())
     reps = 3 if args.quick else 7
-    times, ns_calls = [], []
+    times, ns_calls, sea_times = [], [], []
     for _ in range(reps):  # interleaved, so the floor and the run see the same machine state
         t = time.perf_counter()
         simulate(sc, log=False, threads=1)
         times.append(time.perf_counter() - t)
         ns_calls.append(libm_ns_per_call(calls))
+        t = time.perf_counter()
+        simulate(sc_sea, log=False, threads=1)
+        sea_times.append(time.perf_counter() - t)
     single = statistics.median(times)
+    single_sea = statistics.median(sea_times)
     ns_call = statistics.median(ns_calls)
     floor = n_calls * ns_call * 1e-9 * sc.n_steps
 
@@ -107,6 +117,8 @@ def main():
         "cores": default_threads(),
         "python": platform.python_version(),
         "single_run_s": single,
+        "single_run_spectral_s": single_sea,
+        "spectral_over_paper": single_sea / single,
         "realtime_factor": sc.sim.duration / single,
         "mc_runs_per_s": mc,
         "mc_runs": n,

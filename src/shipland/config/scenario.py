@@ -228,7 +228,7 @@ class DeckPredictorSpec:
                       hi=dp.MAX_ORDER, integer=True)
     forgetting: float = spec(dp.DEFAULT_LAMBDA, "", "recursive-least-squares forgetting factor",
                              lo=0.9, hi=1.0, lo_open=True)
-    warmup_s: float = spec(60.0, "s", "no landing window is declared before this much ship motion "
+    warmup_s: float = spec(90.0, "s", "no landing window is declared before this much ship motion "
                            "was measured (the fit needs it; docs/seas.md)", **NONNEG)
 
 

@@ -29,7 +29,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from shipland.core.jit import STEP
+from shipland.core.jit import INLINE, STEP
 
 G = 9.81  #: gravity [m/s^2], the scenario default
 
@@ -283,6 +283,7 @@ class RaoTable:
         self._A = CubicSpline(self.omega, self.A, axis=0)
         self._B = CubicSpline(self.omega, self.Bp, axis=0)
         self._X = CubicSpline(self.omega, self.X, axis=1)
+        self._X_at = {}  # heading -> (spline of X at that heading, sign): a run's sea needs one
 
     def impedance(self, omega_e):
         """Z(omega_e) = -omega_e^2 (M + A) - i omega_e (Bp + Bv) + C, shape (n, 6, 6).
@@ -304,16 +305,24 @@ class RaoTable:
         negated). Zero above the highest table frequency (short waves do not move the hull:
         |RAO| there is below 1 % for heave and pitch); held at the lowest below it."""
         w = np.asarray(omega, float)
-        b = float(heading_deg) % 360.0
-        sign = np.ones(6)
-        if b > 180.0:
-            b = 360.0 - b
-            sign[[1, 3, 5]] = -1.0
-        h = self.heading_deg
-        j = int(np.clip(np.searchsorted(h, b, side="right") - 1, 0, len(h) - 2))
-        f = (b - h[j]) / (h[j + 1] - h[j])
-        Xw = self._X(np.clip(w, self.omega[0], self.omega[-1]))  # (n_h, n, 6)
-        X = (1.0 - f) * Xw[j] + f * Xw[j + 1]
+        key = float(heading_deg) % 360.0
+        if key not in self._X_at:
+            from scipy.interpolate import CubicSpline
+
+            b = key
+            sign = np.ones(6)
+            if b > 180.0:
+                b = 360.0 - b
+                sign[[1, 3, 5]] = -1.0
+            h = self.heading_deg
+            j = int(np.clip(np.searchsorted(h, b, side="right") - 1, 0, len(h) - 2))
+            f = (b - h[j]) / (h[j + 1] - h[j])
+            # splines are linear in their data: the spline of the heading-interpolated X is
+            # the heading interpolation of the splines
+            self._X_at[key] = (CubicSpline(self.omega, (1.0 - f) * self.X[j] + f * self.X[j + 1],
+                                           axis=0), sign)
+        spline, sign = self._X_at[key]
+        X = spline(np.clip(w, self.omega[0], self.omega[-1]))  # (n, 6)
         X[w > self.omega[-1]] = 0.0
         return X * sign
 
@@ -480,9 +489,11 @@ class ShipMotion:
             raise ValueError(f"margin = {margin!r} must be >= 0 [s]")
         n = int(math.ceil((duration + margin) / knot_dt - 1e-9)) + 1
         n = max(n, 2)
-        t = np.arange(n) * knot_dt
-        aj = self._series(self.c[list(HRP)], t, (2, 3))  # (2, 3, n)
-        return np.ascontiguousarray(aj.reshape(6, n).T)
+        c = self.c[list(HRP)]
+        out = np.empty((n, 6))
+        _knots(np.ascontiguousarray(self.omega_e, dtype=float), np.ascontiguousarray(c.real),
+               np.ascontiguousarray(c.imag), float(knot_dt), out)
+        return out
 
     def deck_spot(self, lever_arm):
         """Motion of a deck point r = (x_s, y_s, z_s) [m] from the CG in the ship body frame
@@ -501,6 +512,36 @@ class ShipMotion:
         c[1] = self.c[1] - z * self.c[3] + x * self.c[5]
         c[2] = self.c[2] + y * self.c[3] - x * self.c[4]
         return ShipMotion(self.omega_e, c, self.wave_c, self.waves, self.speed, self.heading_deg)
+
+
+_KNOT_BLOCK = 256  # knots between exact restarts of the rotation recurrence
+
+
+@numba.njit(**STEP)
+def _knots(omega, c_re, c_im, knot_dt, out):
+    """The knot table of :meth:`ShipMotion.knot_table`, compiled (no BLAS, no GIL):
+    out[k, j] = Re(sum_i c_ji (i w_i)^2 z_ik) = -sum_i w_i^2 Re(c_ji z_ik) (accelerations) and
+    out[k, 3 + j] = sum_i w_i^3 Im(c_ji z_ik) (jerks), z_ik = exp(i w_i k knot_dt), advanced by
+    the rotation z <- z exp(i w_i knot_dt) and restarted exactly every _KNOT_BLOCK knots
+    (round-off stays below 1e-13 of the amplitudes). O(n_components x n_knots) time."""
+    n = out.shape[0]
+    for k in range(n):
+        for j in range(6):
+            out[k, j] = 0.0
+    for i in range(omega.shape[0]):
+        w = omega[i]
+        w2 = w * w
+        w3 = w2 * w
+        cr, si = math.cos(w * knot_dt), math.sin(w * knot_dt)
+        for k0 in range(0, n, _KNOT_BLOCK):
+            zr, zi = math.cos(w * k0 * knot_dt), math.sin(w * k0 * knot_dt)
+            for k in range(k0, min(k0 + _KNOT_BLOCK, n)):
+                for j in range(3):
+                    a = c_re[j, i] * zr - c_im[j, i] * zi
+                    b = c_re[j, i] * zi + c_im[j, i] * zr
+                    out[k, j] -= w2 * a
+                    out[k, 3 + j] += w3 * b
+                zr, zi = zr * cr - zi * si, zr * si + zi * cr
 
 
 def spectral_ship(rng, *, sea_state_code=5, Hs=None, Tp=None, spectrum_name="jonswap",
@@ -544,10 +585,11 @@ def spectral_ship(rng, *, sea_state_code=5, Hs=None, Tp=None, spectrum_name="jon
 
 
 # ------------------------------------------------------------------ Hermite evaluator
-KNOT_DT = 0.01  #: knot spacing of the engine's table [s] (100 Hz; Hermite error ~1e-10 of the peak)
+#: knot spacing of the engine's table [s] (20 Hz: Hermite error below 1e-6 of the peak
+#: acceleration, tests/physics/test_sea_spectral.py; memory 48 bytes x 20 Hz x duration)
+KNOT_DT = 0.05
 
-@numba.njit(**STEP)
-def hermite(table, knot_dt, t):
+def _hermite(table, knot_dt, t):
     """(acc_heave, acc_roll, acc_pitch) at time t [s] from a :meth:`ShipMotion.knot_table`
     by cubic Hermite interpolation of the accelerations with the jerks as slopes.
 
@@ -572,6 +614,12 @@ def hermite(table, knot_dt, t):
     a1 = h00 * table[k, 1] + h10 * table[k, 4] + h01 * table[k + 1, 1] + h11 * table[k + 1, 4]
     a2 = h00 * table[k, 2] + h10 * table[k, 5] + h01 * table[k + 1, 2] + h11 * table[k + 1, 5]
     return a0, a1, a2
+
+
+#: compiled without numba's runtime (nothing allocates); ``hermite_inline``: the same source
+#: inlined into the engine's step (three stage times per step)
+hermite = numba.njit(**STEP)(_hermite)
+hermite_inline = numba.njit(**INLINE)(_hermite)
 
 
 @numba.njit(**STEP)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numba
 
-from shipland.core.jit import INLINE
+from shipland.core.jit import INLINE, STEP
 import numpy as np
 
 from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matTvec, matvec
@@ -131,25 +131,30 @@ def spectral_rows(x2, i0, p, d, wave):
 
 
 def spectral_initial_state(x2, disp, rates):
-    """The spectral ship's initial state (12, numpy, in place on a copy): the mean state x2
-    (from ``[initial]``) plus the wave motion at t = 0, disp = (heave, roll, pitch) [m, rad]
-    and rates = their time derivatives, so that the integrated ship follows the analytic
-    sum from the start: xi_2z += heave, phi_2 += roll, theta_2 += pitch; the inertial
-    velocity R_t2 V_2 gains the heave rate vertically; the Euler rates R_r2 Omega_2 gain the
-    roll and pitch rates."""
-    x = np.array(x2, dtype=float)
-    v_i = np.array(matvec(R_t((x[3], x[4], x[5])), (x[6], x[7], x[8])))
-    e_d = np.array(matvec(R_r((x[3], x[4], x[5])), (x[9], x[10], x[11])))
+    """The spectral ship's initial state (12, a new array): the mean state x2 (from
+    ``[initial]``) plus the wave motion at t = 0, disp = (heave, roll, pitch) [m, rad] and
+    rates = their time derivatives, so that the integrated ship follows the analytic sum from
+    the start: xi_2z += heave, phi_2 += roll, theta_2 += pitch; the inertial velocity
+    R_t2 V_2 gains the heave rate vertically; the Euler rates R_r2 Omega_2 gain the roll and
+    pitch rates."""
+    out = np.array(x2, dtype=float)
+    _spectral_initial_state(out, np.asarray(disp, dtype=float), np.asarray(rates, dtype=float))
+    return out
+
+
+@numba.njit(**STEP)
+def _spectral_initial_state(x, disp, rates):
+    v_i = matvec(R_t((x[3], x[4], x[5])), (x[6], x[7], x[8]))
+    e_d = matvec(R_r((x[3], x[4], x[5])), (x[9], x[10], x[11]))
     x[2] += disp[0]
     x[3] += disp[1]
     x[4] += disp[2]
     eta = (x[3], x[4], x[5])
-    v_i[2] += rates[0]
-    e_d[0] += rates[1]
-    e_d[1] += rates[2]
-    x[6:9] = matTvec(R_t(eta), (v_i[0], v_i[1], v_i[2]))
-    x[9:12] = matvec(R_r_inv(eta), (e_d[0], e_d[1], e_d[2]))
-    return x
+    v = matTvec(R_t(eta), (v_i[0], v_i[1], v_i[2] + rates[0]))
+    o = matvec(R_r_inv(eta), (e_d[0] + rates[1], e_d[1] + rates[2], e_d[2]))
+    for i in range(3):
+        x[6 + i] = v[i]
+        x[9 + i] = o[i]
 
 
 @numba.njit(**INLINE)

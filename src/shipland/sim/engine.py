@@ -28,7 +28,7 @@ import numpy as np
 from numba.core.registry import CPUDispatcher as Dispatcher
 
 from shipland.control.cascade import builtin_control
-from shipland.disturbances.sea import hermite
+from shipland.disturbances.sea import hermite_inline
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind3
 from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_state
@@ -161,7 +161,7 @@ def wave_at(t, pt, sea):
     zeros for the paper's ship (an empty table)."""
     if sea.shape[0] == 0:
         return 0.0, 0.0, 0.0
-    return hermite(sea, pt.knot_dt, t)
+    return hermite_inline(sea, pt.knot_dt, t)
 
 
 @numba.njit(**INLINE)
