@@ -436,6 +436,73 @@ def reproduce(
     echo(f"wrote {d}")
 
 
+seas_app = typer.Typer(help="Irregular seas: deck-motion prediction and quiescent-period "
+                                "landing studies (docs/seas.md).", no_args_is_help=True)
+app.add_typer(seas_app, name="seas")
+
+
+@seas_app.command("prediction")
+def seas_prediction(
+    out: Annotated[Path, typer.Option(
+        "--out", "-o", metavar="DIR", help="Folder of the figure sea_prediction_error.png.")]
+        = Path("docs/figures"),
+):
+    """rms forecast error of the deck-motion predictor against horizon, sea states 4-6."""
+    check_out_dir(out)
+    from shipland.experiments import sea_prediction
+    from shipland.plotting.seas import plot_prediction_error
+
+    study = sea_prediction.run()
+    echo(sea_prediction.table(study))
+    for p in plot_prediction_error(study, Path(out) / "sea_prediction_error.png", formats=("png",)):
+        echo(f"wrote {p}")
+
+
+@seas_app.command("landing")
+def seas_landing(
+    runs: Annotated[int, typer.Option(
+        "--runs", "-n", metavar="N", help="Runs per sea state and timing (the same N runs "
+                                          "for both timings).")] = 300,
+    out: Annotated[Path, typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Study directory: one Monte-Carlo directory per cell, study.json, study.md and "
+             "the figures (resumable).")] = Path("runs/sea-study"),
+    seed: Annotated[int, typer.Option("--seed", metavar="S", help="Root random seed.")] = 0,
+    sea_states: Annotated[str, typer.Option(
+        "--sea-states", metavar="A,B,...", help="Sea states (scenarios mc-sea-ss<K>).")] = "4,5,6",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    sets: SetOpt = None,
+):
+    """"ready" against "quiescent" timing on the same seeds, sea states 4-6 (docs/seas.md)."""
+    try:
+        sss = tuple(int(v) for v in sea_states.split(","))
+    except ValueError:
+        raise CliError([f"--sea-states: {sea_states!r} must be comma-separated integers"]) from None
+    if not sss or any(v not in (4, 5, 6) for v in sss):
+        raise CliError([f"--sea-states: {sea_states!r}: the shipped scenarios are mc-sea-ss4, -ss5, -ss6"])
+    if runs < 1:
+        raise CliError([f"--runs: {runs} must be at least 1"])
+    parsed, errors = parse_sets(sets)
+    if errors:
+        raise ScenarioError(errors)
+    for ss in sss:  # validate every cell before anything runs
+        for tm in ("ready", "quiescent"):
+            load_cli_scenario(f"mc-sea-ss{ss}", list(sets or ()) + [f'mission.timing="{tm}"'])
+    check_out_dir(out)
+    from shipland.experiments import sea_landing
+    from shipland.plotting.seas import plot_deck_timeline, plot_sea_study
+
+    study = sea_landing.run(runs, out, sea_states=sss, root_seed=seed, sets=tuple(sets or ()),
+                            progress=not quiet)
+    text = sea_landing.table(study)
+    (Path(out) / "study.md").write_text(text + "\n")
+    echo(text)
+    plot_sea_study(study, Path(out) / "sea_study.png", formats=("png",))
+    tl = sea_landing.deck_timeline(5 if 5 in sss else sss[0], root_seed=seed, sets=tuple(sets or ()))
+    plot_deck_timeline(tl, Path(out) / "sea_deck_window.png", formats=("png",))
+    echo(f"wrote {out}/study.json, study.md, sea_study.png, sea_deck_window.png")
+
+
 def _error(line):
     typer.echo(f"error: {line}", err=True)
 

@@ -585,9 +585,10 @@ def spectral_ship(rng, *, sea_state_code=5, Hs=None, Tp=None, spectrum_name="jon
 
 
 # ------------------------------------------------------------------ Hermite evaluator
-#: knot spacing of the engine's table [s] (20 Hz: Hermite error below 1e-6 of the peak
-#: acceleration, tests/physics/test_sea_spectral.py; memory 48 bytes x 20 Hz x duration)
-KNOT_DT = 0.05
+#: knot spacing of the engine's table [s] (50 Hz: Hermite error ~1e-8 of the peak
+#: acceleration; the integrated ship drifts from the analytic sum by ~1e-9 of its rms per
+#: second, the knots' (omega h)^4 error; memory 48 bytes x 50 Hz x duration)
+KNOT_DT = 0.02
 
 def _hermite(table, knot_dt, t):
     """(acc_heave, acc_roll, acc_pitch) at time t [s] from a :meth:`ShipMotion.knot_table`

@@ -23,7 +23,7 @@ import numba
 from shipland.core.jit import INLINE, STEP
 import numpy as np
 
-from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matTvec, matvec
+from shipland.models.rotations import R_r, R_r_dot, R_r_inv, R_t, cross, matvec
 from shipland.core.vmath import sin3
 
 SHIP_PAPER, SHIP_SPECTRAL = 0, 1  #: ``ship.model`` (truth field ``ship_model``)
@@ -134,9 +134,10 @@ def spectral_initial_state(x2, disp, rates):
     """The spectral ship's initial state (12, a new array): the mean state x2 (from
     ``[initial]``) plus the wave motion at t = 0, disp = (heave, roll, pitch) [m, rad] and
     rates = their time derivatives, so that the integrated ship follows the analytic sum from
-    the start: xi_2z += heave, phi_2 += roll, theta_2 += pitch; the inertial velocity
-    R_t2 V_2 gains the heave rate vertically; the Euler rates R_r2 Omega_2 gain the roll and
-    pitch rates."""
+    the start: xi_2z += heave, phi_2 += roll, theta_2 += pitch; the Euler rates R_r2 Omega_2
+    gain the roll and pitch rates; the body surge and sway stay as given (the 3-DOF model
+    holds them) and the body heave w2 is chosen so that the inertial vertical velocity gains
+    the heave rate."""
     out = np.array(x2, dtype=float)
     _spectral_initial_state(out, np.asarray(disp, dtype=float), np.asarray(rates, dtype=float))
     return out
@@ -144,16 +145,16 @@ def spectral_initial_state(x2, disp, rates):
 
 @numba.njit(**STEP)
 def _spectral_initial_state(x, disp, rates):
-    v_i = matvec(R_t((x[3], x[4], x[5])), (x[6], x[7], x[8]))
+    vz = matvec(R_t((x[3], x[4], x[5])), (x[6], x[7], x[8]))[2] + rates[0]
     e_d = matvec(R_r((x[3], x[4], x[5])), (x[9], x[10], x[11]))
     x[2] += disp[0]
     x[3] += disp[1]
     x[4] += disp[2]
     eta = (x[3], x[4], x[5])
-    v = matTvec(R_t(eta), (v_i[0], v_i[1], v_i[2] + rates[0]))
+    R = R_t(eta)
+    x[8] = (vz - R[2][0] * x[6] - R[2][1] * x[7]) / R[2][2]
     o = matvec(R_r_inv(eta), (e_d[0] + rates[1], e_d[1] + rates[2], e_d[2]))
     for i in range(3):
-        x[6 + i] = v[i]
         x[9 + i] = o[i]
 
 
