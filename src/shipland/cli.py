@@ -723,6 +723,80 @@ def reproduce(
 # entry point: the only place that maps outcomes to exit codes
 # --------------------------------------------------------------------------------------
 
+seas_app = typer.Typer(help="Irregular seas: deck-motion prediction and quiescent-period "
+                                "landing studies (docs/seas.md).", no_args_is_help=True)
+app.add_typer(seas_app, name="seas")
+
+
+@seas_app.command("prediction")
+def seas_prediction(
+    out: Annotated[Optional[str], typer.Option(
+        "--out", "-o", metavar="DIR", help="Folder of sea_prediction_error.png (created if "
+                                           "missing). Default: runs/seas-prediction.")] = None,
+):
+    """rms forecast error of the deck-motion predictor against horizon, sea states 4-6."""
+    require_extras("plot", command="seas prediction")
+    out_dir = out_dir_for(out, "seas-prediction")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    from shipland.experiments import sea_prediction
+    from shipland.plotting.seas import plot_prediction_error
+
+    study = sea_prediction.run()
+    echo(sea_prediction.table(study))
+    for p in plot_prediction_error(study, out_dir / "sea_prediction_error.png", formats=("png",)):
+        echo(f"wrote {p}")
+
+
+@seas_app.command("landing")
+def seas_landing(
+    runs: Annotated[int, typer.Option(
+        "--runs", "-n", metavar="N", min=1, help="Runs per sea state and timing (the same N "
+                                                 "runs for both timings).")] = 300,
+    out: Annotated[Optional[str], typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Study directory: one Monte-Carlo directory per cell, study.json, study.md and the "
+             "figures; rerunning resumes. Default: runs/sea-study-seed<S>-n<N>.")] = None,
+    seed: Annotated[int, typer.Option("--seed", metavar="S", min=0, help="Root random seed.")] = 0,
+    sea_states: Annotated[str, typer.Option(
+        "--sea-states", metavar="A,B,...", help="Sea states (scenarios mc-sea-ss<K>).")] = "4,5,6",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    sets: SetOpt = None,
+):
+    """"ready" against "quiescent" timing on the same seeds, sea states 4-6 (docs/seas.md)."""
+    from shipland.config.schema import short
+
+    try:
+        sss = tuple(int(v) for v in sea_states.split(","))
+    except ValueError:
+        raise CliError([f"--sea-states: {short(sea_states, 40)} must be comma-separated integers"]) from None
+    if not sss or any(v not in (4, 5, 6) for v in sss):
+        raise CliError([f"--sea-states: {short(sea_states, 40)}: the shipped scenarios are "
+                        f"mc-sea-ss4, -ss5, -ss6"])
+    parsed, errors = parse_sets(sets)
+    if errors:
+        raise ScenarioError(errors)
+    for ss in sss:  # validate every cell before anything runs
+        for tm in ("ready", "quiescent"):
+            load_cli_scenario(f"mc-sea-ss{ss}", list(sets or ()) + [f'mission.timing="{tm}"'])
+    require_extras("plot", command="seas landing")
+    out_dir = out_dir_for(out, "sea-study", None, seed, n=runs)
+    warm_kernels()
+    interrupt_hint(f"the finished chunks in {out_dir} are kept; rerun the same command to resume")
+    from shipland.experiments import sea_landing
+    from shipland.plotting.seas import plot_deck_timeline, plot_sea_study
+    from shipland.sim.io import atomic_write_text
+
+    study = sea_landing.run(runs, out_dir, sea_states=sss, root_seed=seed, sets=tuple(sets or ()),
+                            progress=not quiet)
+    text = sea_landing.table(study)
+    atomic_write_text(out_dir / "study.md", text + "\n")
+    echo(text)
+    plot_sea_study(study, out_dir / "sea_study.png", formats=("png",))
+    tl = sea_landing.deck_timeline(5 if 5 in sss else sss[0], root_seed=seed, sets=tuple(sets or ()))
+    plot_deck_timeline(tl, out_dir / "sea_deck_window.png", formats=("png",))
+    echo(f"wrote {out_dir}/ (study.json, study.md, sea_study.png, sea_deck_window.png)")
+
+
 def _error(line):
     """One ``error: ...`` line on stderr: whitespace folded, at most ``LINE_MAX`` characters."""
     text = "error: " + " ".join(str(line).split())

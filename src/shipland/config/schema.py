@@ -34,6 +34,8 @@ def spec(default, unit="", doc="", lo=None, hi=None, lo_open=False, hi_open=Fals
     file-name-safe scenario name) and ``max_len`` characters; control characters are
     refused. ``never``: the number that means "never" (e.g. a fault start time); the
     input may say ``"never"`` instead and ``shipland show`` writes it so.
+    ``default=None``: an optional number, unset unless given (its meaning when unset is in
+    ``doc``); an unset key is left out of the TOML form.
     """
     if isinstance(default, list):
         default = tuple(default)
@@ -285,7 +287,7 @@ def build(cls, data, prefix, errors):
             values[f.name] = v if v is not None else MappingProxyType({})
             continue
         default = f.default if f.default is not MISSING else None
-        if f.name not in data:
+        if f.name not in data or (default is None and data[f.name] is None):
             values[f.name] = default
             continue
         v = _check_value(key, data[f.name], default, f.metadata, errors)
@@ -332,7 +334,8 @@ def _toml_value(v):
 
 def to_toml(d, prefix=""):
     """Nested dict -> TOML text (scalars first, then sub-tables)."""
-    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items()
+             if not isinstance(v, dict) and v is not None]  # None: an unset optional key
     for k, v in d.items():
         if isinstance(v, dict):
             name = f"{prefix}.{k}" if prefix else k

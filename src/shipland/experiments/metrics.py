@@ -79,6 +79,7 @@ def run_summary(result, i=0):
     out["attempts"] = int(s[L.S_ATTEMPTS])
     out["wave_offs"] = int(s[L.S_WAVE_OFFS])
     out["hover_time_s"] = float(s[L.S_T_HOVER])
+    out["wait_time_s"] = result.wait_time(i)  # held for a landing window (mission.timing)
     out["truth"] = result.truth_draws(i)  # the model error this run's controller did not know
     out["touchdown"] = result.touchdown(i)
     out["success"] = result.success(i) if out["touchdown"] else False

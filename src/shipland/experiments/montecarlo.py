@@ -62,12 +62,12 @@ from shipland.experiments.schedulers import (DEFAULT_CONNECT_TIMEOUT, SchedulerE
                                              timeout_errors)
 from shipland.sim.realize import DRAW_NAMES
 
-FORMAT = "shipland-montecarlo/2"
+FORMAT = "shipland-montecarlo/3"  # /3: deck state at touchdown and the wait time
 #: the truth draws of each run (model uncertainty the controller does not know)
 DRAW_FIELDS = DRAW_NAMES
 TOUCHDOWN_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
                     "deck_phi", "deck_theta", "deck_vz")  # empty without a touchdown
-MISSION_FLOATS = ("hover_time_s", "peak_tilt_deg", "peak_thrust_N")
+MISSION_FLOATS = ("hover_time_s", "peak_tilt_deg", "peak_thrust_N", "wait_s")
 INT_FIELDS = ("run", "seed", "attempts", "wave_offs")
 FLOAT_FIELDS = TOUCHDOWN_FIELDS + ("t_end_s",) + MISSION_FLOATS + DRAW_FIELDS
 FIELDS = (("run", "seed", "status", "success", "crashed") + TOUCHDOWN_FIELDS
@@ -163,7 +163,8 @@ def result_rows(result, root_seed):
                "attempts": int(s[L.S_ATTEMPTS]), "wave_offs": int(s[L.S_WAVE_OFFS]),
                "hover_time_s": float(s[L.S_T_HOVER]),
                "peak_tilt_deg": float(np.degrees(s[L.S_PEAK_TILT])),
-               "peak_thrust_N": float(s[L.S_PEAK_TM])}
+               "peak_thrust_N": float(s[L.S_PEAK_TM]),
+               "wait_s": result.wait_time(i)}  # held for a landing window (mission.timing)
         if td is None:
             row.update({f: None for f in TOUCHDOWN_FIELDS})
         else:
