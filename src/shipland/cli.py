@@ -345,6 +345,122 @@ def compare(
     echo(f"wrote {', '.join(str(p) for p in written)}")
 
 
+def _tune_lines(s):
+    """Human-readable lines of a ``run_tune`` summary: search, in-sample vs held-out, verdict."""
+    c, ev, t = s["counts"], s["evaluation"], s["timing"]
+    lines = [f"study      {s['study']}: {c['finished']} trials ({c['complete']} complete, "
+             f"{c['pruned']} pruned), {s['config']['runs']} runs each, seed {s['config']['seed']}",
+             f"objectives {', '.join(s['objectives'])}"
+             + (f"; constraints {', '.join(s['constraints'])}" if s["constraints"] else "")]
+    metrics = list(dict.fromkeys([o.split(':', 1)[1] for o in s["objectives"]]))
+
+    def side(x):
+        if not x:
+            return "-"
+        lo, hi = x["success_ci95"]
+        ms = "  ".join(f"{m} {_fmt(x['metrics'].get(m))}" for m in metrics)
+        return f"success {x['successes']}/{x['n_runs']} [{lo:.3f}, {hi:.3f}]  {ms}"
+
+    a, b = ev["in_sample_runs"], ev["held_out_runs"]
+    lines.append(f"{'':<22} in-sample (runs {a[0]}..{a[1] - 1})  |  held-out (runs {b[0]}..{b[1] - 1})")
+    for e in [ev["baseline"]] + ev["candidates"]:
+        lines.append(f"{e['label']:<22} {side(e['in_sample'])}  |  {side(e['held_out'])}")
+    for e in ev["candidates"][:1]:
+        params = ", ".join(f"{k} = {_fmt(v)}" for k, v in e["params"].items())
+        lines.append(f"tuned      {params}")
+        for m, imp in (e.get("improvement_held_out") or {}).items():
+            if imp:
+                lines.append(f"held-out   {m}: {_fmt(imp['baseline'])} -> {_fmt(imp['tuned'])}, change "
+                             f"{imp['delta']:+.4g} (paired bootstrap 95 % [{imp['ci95'][0]:+.4g}, "
+                             f"{imp['ci95'][1]:+.4g}])")
+    v = s.get("verdict")
+    if v:
+        lines.append(f"verdict    {'wins' if v['wins'] else 'does not win'} on held-out runs: {v['why']}")
+    if s.get("note"):
+        lines.append(f"note       {s['note']}")
+    lines.append(f"timing     {t['elapsed_s']:.1f} s, {t['runs_simulated']} runs simulated, "
+                 f"{_fmt(t['runs_per_s'])} runs/s")
+    return lines
+
+
+@app.command()
+def tune(
+    scenario: ScenarioArg,
+    trials: Annotated[int, typer.Option(
+        "--trials", metavar="N", help="Finished trials the study should have (complete or "
+                                      "pruned); rerunning continues up to N.")],
+    runs: Annotated[int, typer.Option(
+        "--runs", metavar="M", help="Monte-Carlo runs per trial: runs 0 .. M-1, the same for "
+                                    "every trial (common random numbers).")],
+    seed: Annotated[Optional[int], typer.Option(
+        "--seed", metavar="S", help="Root seed of every trial's runs (default: sim.seed).")] = None,
+    objective: Annotated[Optional[list[str]], typer.Option(
+        "--objective", metavar="DIR:METRIC",
+        help="maximize:METRIC or minimize:METRIC, repeatable (several: NSGA-II Pareto front). "
+             "Metrics (docs/tuning.md has them all): success_rate, success_ci95_low, radius_p95, "
+             "itae_z, saturated_fraction, peak_thrust, touchdown_time, sink_rate_p95. "
+             "Default: maximize:success_ci95_low.")] = None,
+    constraint: Annotated[Optional[list[str]], typer.Option(
+        "--constraint", metavar="METRIC<=B",
+        help="METRIC<=BOUND or METRIC>=BOUND, repeatable, e.g. saturated_fraction<=0.05.")] = None,
+    space: Annotated[Optional[list[str]], typer.Option(
+        "--space", metavar="KEY=LOW:HIGH[:log]",
+        help="A dimension of the search space, repeatable: dotted key of a number "
+             "(control.alpha[0] for a list item, control.observer.lambda_4, "
+             "mission.hover_position_tol), range in the field's unit; ':log' = log-uniform. "
+             "Default: the scenario's [tune.space] table.")] = None,
+    storage: Annotated[Optional[str], typer.Option(
+        "--storage", metavar="URL",
+        help="Optuna storage (SQLAlchemy URL, e.g. postgresql://USER@HOST/DB). Default: "
+             "sqlite:///DIR/study.db. Processes given the same storage share the study.")] = None,
+    study: Annotated[Optional[str], typer.Option(
+        "--study", metavar="NAME", help="Study name in the storage (default: the scenario name).")] = None,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", "-o", metavar="DIR",
+        help="Output directory: tune.json, study.db, trials.csv, best.toml, summary.json, figures. "
+             "Rerunning into it resumes. Default: runs/<scenario name>-tune.")] = None,
+    scheduler: Annotated[Optional[str], typer.Option(
+        "--scheduler", metavar="SPEC",
+        help="omitted = trials in this process (runs on threads); 'local:K' = dask LocalCluster "
+             "of K workers (K trials at once); 'tcp://HOST:PORT' = a running dask scheduler.")] = None,
+    timeout: Annotated[Optional[float], typer.Option(
+        "--timeout", metavar="SEC", help="Start no new trial after SEC seconds.")] = None,
+    chunk: Annotated[Optional[int], typer.Option(
+        "--chunk", metavar="C", help="Runs per chunk: the pruner sees each trial after every "
+                                     "chunk (default: M/4 rounded up).")] = None,
+    holdout: Annotated[Optional[int], typer.Option(
+        "--holdout", metavar="H", help="Held-out runs M .. M+H-1 for the final evaluation "
+                                       "(default: M; 0 skips it).")] = None,
+    pruner: Annotated[str, typer.Option(
+        "--pruner", metavar="NAME", help="median (default), hyperband or none (one objective only).")]
+        = "median",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    sets: SetOpt = None,
+):
+    """Tune gains over Monte-Carlo outcomes with Optuna; held-out evaluation (docs/tuning.md)."""
+    from shipland.experiments import tune as tn
+
+    tn.require_optuna()
+    try:
+        sc = load_cli_scenario(scenario, sets, seed)
+    except ScenarioError as e:
+        errors = list(e.errors)
+        errors += tn.parse_objectives(objective)[1] + tn.parse_constraints(constraint)[1]
+        raise CliError(errors) from None
+    out_dir = out if out is not None else Path("runs") / f"{sc.name}-tune"
+    check_out_dir(out_dir)
+    from shipland.plotting.tune import plot_tune
+
+    s = tn.run_tune(sc, scenario, trials=trials, runs=runs, out_dir=out_dir, objectives=objective,
+                    constraints=constraint, space=space, storage=storage, study_name=study,
+                    scheduler=scheduler, timeout=timeout, chunk=chunk, holdout=holdout,
+                    pruner=pruner, progress=not quiet)
+    figs = plot_tune(out_dir)
+    echo("\n".join(_tune_lines(s)))
+    written = ["trials.csv", "summary.json"] + (["best.toml"] if s["best_trial"] is not None else [])
+    echo(f"wrote {out_dir}/{', '.join(written + [Path(p).name for p in figs])}")
+
+
 ResultDirArg = Annotated[Path, typer.Argument(
     metavar="RESULT_DIR", help="Result directory written by `shipland run` (timeseries.nc inside).")]
 

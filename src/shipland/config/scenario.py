@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from shipland.control.observers import observer_gain_errors
-from shipland.config.schema import ScenarioError, build, section, spec, table, to_dict, to_toml
+from shipland.config import space as tune_space
+from shipland.config.schema import (ScenarioError, build, section, space_table, spec, table, to_dict,
+                                    to_toml)
 from shipland.disturbances.turbulence import DEFAULT_L, DEFAULT_V_WIND
 from shipland.disturbances.wind import (PAPER_WIND_BASE_CONDITION_1, PAPER_WIND_C,
                                         PAPER_WIND_OMEGA)
@@ -264,6 +266,13 @@ class DispersionSpec:
 
 
 @dataclass(frozen=True)
+class TuneSpec:
+    space: dict = space_table("search space of `shipland tune` (used only by it), LOW and HIGH "
+                              "in each field's unit; a list item as \"control.alpha[0]\", a user "
+                              "gain as \"control.user.NAME\" (docs/tuning.md)")
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str = spec("custom", "", "scenario name")
     description: str = spec("", "", "one-line description")
@@ -279,6 +288,7 @@ class Scenario:
     faults: FaultSpec = section(FaultSpec)
     noise: NoiseSpec = section(NoiseSpec)
     dispersion: DispersionSpec = section(DispersionSpec)
+    tune: TuneSpec = section(TuneSpec)
 
     def to_toml(self):
         return to_toml(to_dict(self)) + "\n"
@@ -477,6 +487,12 @@ def _mission_errors(sc):
     return errors
 
 
+def _tune_errors(sc):
+    """[tune.space]: every key a tunable number of this scenario, every range valid."""
+    _, errors = tune_space.parse_space(sc.tune.space, Scenario, sc, where="tune.space")
+    return errors
+
+
 def structural_errors(sc):
     """Cross-field rules of the paper and of the engine, one message per violation.
 
@@ -491,6 +507,7 @@ def structural_errors(sc):
     errors += _disturbance_errors(sc)
     errors += _limit_errors(sc)
     errors += _mission_errors(sc)
+    errors += _tune_errors(sc)
     return errors
 
 

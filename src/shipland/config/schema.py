@@ -53,6 +53,52 @@ def table(doc=""):
     return field(default_factory=lambda: MappingProxyType({}), metadata=meta)
 
 
+SPACE_MAX_ITEMS = 64     # dimensions of a search space
+
+
+def space_table(doc=""):
+    """A table ``"dotted.key" = "LOW:HIGH[:log]"`` (a search space of ``shipland tune``).
+
+    Written either with quoted dotted keys (``"control.alpha[0]" = "0.01:0.1:log"``) or as
+    TOML's nested dotted keys (``control.observer.lambda_4 = "1:20"``): nested tables are
+    flattened to dotted keys. Stored read-only as {dotted key: text}; what the keys and
+    ranges mean is checked by ``config.space`` (scenario.structural_errors).
+    """
+    meta = dict(unit="", doc=doc, lo=None, hi=None, lo_open=False, hi_open=False,
+                choices=None, n=None, integer=False, kind="space")
+    return field(default_factory=lambda: MappingProxyType({}), metadata=meta)
+
+
+def _check_space(key, value, errors):
+    if not isinstance(value, dict):
+        errors.append(f"{key}: {short(value)} is not allowed: expected a table of "
+                      f"\"dotted.key\" = \"LOW:HIGH[:log]\"")
+        return None
+    flat, ok = {}, True
+
+    def walk(d, prefix):
+        nonlocal ok
+        for k, v in d.items():
+            name = f"{prefix}.{k}" if prefix else str(k)
+            if isinstance(v, dict):
+                walk(v, name)
+            elif name in flat:
+                errors.append(f"{key} {name[:60]}: given more than once")
+                ok = False
+            elif not isinstance(v, str):
+                errors.append(f"{key} {name[:60]}: {short(v)} is not allowed: expected a "
+                              f"text \"LOW:HIGH\" or \"LOW:HIGH:log\"")
+                ok = False
+            else:
+                flat[name] = v
+
+    walk(value, "")
+    if len(flat) > SPACE_MAX_ITEMS:
+        errors.append(f"{key}: {len(flat)} dimensions; at most {SPACE_MAX_ITEMS} are allowed")
+        return None
+    return MappingProxyType(flat) if ok else None
+
+
 def _number_error(key, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         return f"{key}: {short(v)} is not allowed: expected a finite number"
@@ -108,6 +154,9 @@ def rule_text(meta):
     """Human-readable allowed range of a field (also used by docs/scenarios.md)."""
     if meta.get("kind") == "table":
         return "table of name = number or list of numbers"
+    if meta.get("kind") == "space":
+        return 'table of "dotted.key" = "LOW:HIGH" or "LOW:HIGH:log"'
+
     if meta["choices"] is not None:
         return "one of " + ", ".join(repr(c) for c in meta["choices"])
     if meta.get("kind") == "bool":
@@ -192,6 +241,10 @@ def build(cls, data, prefix, errors):
             v = _check_table(key, data[f.name], errors) if f.name in data else None
             values[f.name] = v if v is not None else MappingProxyType({})
             continue
+        if f.metadata.get("kind") == "space":
+            v = _check_space(key, data[f.name], errors) if f.name in data else None
+            values[f.name] = v if v is not None else MappingProxyType({})
+            continue
         default = f.default if f.default is not MISSING else None
         if f.name not in data:
             values[f.name] = default
@@ -220,7 +273,7 @@ def iter_fields(cls, prefix=""):
         if is_dataclass(hints[f.name]):
             yield from iter_fields(hints[f.name], key)
         else:
-            yield key, ({} if f.metadata.get("kind") == "table" else f.default), f.metadata
+            yield key, ({} if f.metadata.get("kind") in ("table", "space") else f.default), f.metadata
 
 
 def _toml_value(v):
@@ -233,15 +286,24 @@ def _toml_value(v):
     return repr(v)
 
 
+BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")
+
+
+def _toml_key(k):
+    """A TOML key: bare if it can be, else quoted (e.g. "control.alpha[0]")."""
+    k = str(k)
+    return k if BARE_KEY.match(k) else _toml_value(k)
+
+
 def to_toml(d, prefix=""):
     """Nested dict -> TOML text (scalars first, then sub-tables)."""
-    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    lines = [f"{_toml_key(k)} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
     for k, v in d.items():
         if isinstance(v, dict):
-            name = f"{prefix}.{k}" if prefix else k
+            name = f"{prefix}.{_toml_key(k)}" if prefix else _toml_key(k)
             lines += ["", f"[{name}]", to_toml(v, name)]
     return "\n".join(lines)
 
 
-__all__ = ["ScenarioError", "spec", "section", "table", "short", "build", "to_dict", "to_toml", "iter_fields",
+__all__ = ["ScenarioError", "spec", "section", "table", "space_table", "short", "build", "to_dict", "to_toml", "iter_fields",
            "rule_text", "dataclass"]

@@ -6,7 +6,9 @@ chunks of consecutive run indices and writes into ``out_dir``::
     manifest.json          what the directory holds: scenario hash, n_runs, seed (written first)
     scenario.toml          the fully resolved scenario (sim.seed = the root seed)
     chunks/chunk-LO-HI.csv per-run rows of runs LO .. HI-1 (one file per finished chunk)
-    landings.csv           one row per run, sorted by run
+    landings.csv           one row per run, sorted by run (``FIELDS``: status, touchdown,
+                           peak thrust, saturated time, truth draws; itae_z left empty:
+                           the runs are not logged)
     landing_points.png     touchdown points xi_1 - xi_2 in the x-y plane (Fig. 14 style)
     summary.json           success rate (Wilson 95 % interval), radius statistics,
                            counts per status, runs_per_s (written last: marks completion)
@@ -36,6 +38,7 @@ get the scenario as TOML text and rebuild it (no pickled dataclasses); the rows 
 back to this process, which alone writes files (workers need no shared disk).
 """
 
+import contextlib
 import csv
 import hashlib
 import io
@@ -55,13 +58,17 @@ from shipland.config.schema import ScenarioError
 from shipland.core import layout as L
 from shipland.sim.realize import DRAW_NAMES
 
-FORMAT = "shipland-montecarlo/2"
+FORMAT = "shipland-montecarlo/3"  # /3: the per-run actuator and tracking columns
 #: the truth draws of each run (model uncertainty the controller does not know)
 DRAW_FIELDS = DRAW_NAMES
+#: per-run actuator use and tracking quality: peak |T_m| [N] and time at an actuator limit
+#: [s] (run summary, always), ITAE of the relative height error [m s^2] (only when the runs
+#: were logged: ``run_chunk(..., log=True)``, as ``shipland tune`` does for itae objectives)
+EFFORT_FIELDS = ("peak_thrust_N", "saturated_time_s", "itae_z")
 FLOAT_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
-                "t_end_s") + DRAW_FIELDS
+                "t_end_s") + EFFORT_FIELDS + DRAW_FIELDS
 FIELDS = ("run", "seed", "status", "success", "touchdown_time_s", "x", "y", "radius", "vz",
-          "phi", "theta", "psi", "t_end_s", "reason") + DRAW_FIELDS
+          "phi", "theta", "psi", "t_end_s", "reason") + EFFORT_FIELDS + DRAW_FIELDS
 FINAL_STATUSES = ("touchdown", "completed", "timeout", "diverged", "left_envelope")
 TIMING_KEYS = ("runs_per_s", "timing")  # the only non-reproducible keys of summary.json
 RADII = (0.4, 0.45)  # m, Fig. 14: "available" radius (D1) and the landing requirement R
@@ -104,6 +111,47 @@ def wilson_interval(k, n, z=Z95):
     return max(0.0, center - half), min(1.0, center + half)
 
 
+def _column(rows, field, where=None):
+    """Finite values of a per-run column (rows where ``where(row)``), or None if any run
+    lacks it (e.g. itae_z of runs that were not logged)."""
+    vals = []
+    for r in rows:
+        if where is not None and not where(r):
+            continue
+        v = r.get(field)
+        if v is None or not math.isfinite(v):
+            return None
+        vals.append(v)
+    return np.array(vals, dtype=float)
+
+
+def _stat(a, how):
+    if a is None or a.size == 0:
+        return None
+    return float(a.mean()) if how == "mean" else float(a.max()) if how == "max" \
+        else float(np.percentile(a, 95))
+
+
+def _effort_stats(rows, n_touchdowns):
+    """Aggregates of the per-run actuator, tracking and touchdown columns (None if absent)."""
+    itae = _column(rows, "itae_z")
+    peak = _column(rows, "peak_thrust_N")
+    sat = _column(rows, "saturated_time_s")
+    t_end = _column(rows, "t_end_s")
+    frac = None
+    if sat is not None and t_end is not None:  # fraction of the run at an actuator limit
+        frac = np.divide(sat, t_end, out=np.zeros_like(sat), where=t_end > 0)
+    td = lambda r: r["status"] == "touchdown"  # noqa: E731
+    t_td = _column(rows, "touchdown_time_s", td) if n_touchdowns else None
+    vz = _column(rows, "vz", td) if n_touchdowns else None
+    return {"itae_z_mean": _stat(itae, "mean"), "itae_z_p95": _stat(itae, "p95"),
+            "saturated_fraction_mean": _stat(frac, "mean"),
+            "saturated_fraction_max": _stat(frac, "max"),
+            "peak_thrust_max_N": _stat(peak, "max"), "peak_thrust_p95_N": _stat(peak, "p95"),
+            "touchdown_time_mean_s": _stat(t_td, "mean"),
+            "sink_rate_p95": _stat(None if vz is None else np.abs(vz), "p95")}
+
+
 def summarize(rows, scenario_name="", seed=None, success_criterion=None):
     """Summary statistics of per-run rows (the reproducible part of summary.json)."""
     n = len(rows)
@@ -122,6 +170,7 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
            "radius_p95": float(np.percentile(radii, 95)) if radii.size else None,
            "radius_max": float(radii.max()) if radii.size else None,
            "touchdowns_within_m": {f"{R:g}": int(np.sum(radii <= R)) for R in RADII}}
+    out.update(_effort_stats(rows, radii.size))
     if success_criterion is not None:
         out["success_criterion"] = success_criterion
     return out
@@ -131,16 +180,32 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
 # per-run rows and their CSV form
 # --------------------------------------------------------------------------------------
 
+def itae_z(result, i):
+    """ITAE of the relative height error of run i [m s^2] (``metrics.errors``: e_z against
+    the approach height during the RPC phase, against the deck during the descent); None
+    for a run without a log."""
+    if result.logs.shape[1] == 0 or result.n_logged[i] < 2:
+        return None
+    from shipland.experiments.metrics import errors, iae_itae
+
+    t, ep, _ = errors(result, i)
+    return iae_itae(t, ep[:, 2])[1]
+
+
 def result_rows(result, root_seed):
-    """Per-run rows (dicts with ``FIELDS``) of a ``SimResult``."""
+    """Per-run rows (dicts with ``FIELDS``) of a ``SimResult`` (``itae_z`` None unless logged)."""
     rows = []
     for i in range(result.n_runs):
         td = result.touchdown(i)
+        s = result.summaries[i]
         row = {"run": int(result.runs[i]), "seed": int(root_seed), "status": result.status(i),
                "success": bool(result.success(i)),
-               "t_end_s": float(result.summaries[i, L.S_T_END]), "reason": result.reason(i)}
+               "t_end_s": float(s[L.S_T_END]), "reason": result.reason(i),
+               "peak_thrust_N": float(s[L.S_PEAK_TM]), "saturated_time_s": float(s[L.S_SAT_TIME]),
+               "itae_z": itae_z(result, i)}
         if td is None:
-            row.update({f: None for f in FLOAT_FIELDS if f != "t_end_s"})
+            row.update({f: None for f in FLOAT_FIELDS
+                        if f not in ("t_end_s",) + EFFORT_FIELDS + DRAW_FIELDS})
         else:
             row.update(touchdown_time_s=td["time_s"], x=td["x"], y=td["y"], radius=td["radius"],
                        vz=td["vz"], phi=td["phi"], theta=td["theta"], psi=td["psi"])
@@ -200,13 +265,16 @@ def read_landings(path):
 # one chunk (also the dask task)
 # --------------------------------------------------------------------------------------
 
-def run_chunk(toml_text, lo, hi, root_seed, threads=None):
-    """Simulate runs lo .. hi-1 of the scenario given as TOML text; returns their rows."""
+def run_chunk(toml_text, lo, hi, root_seed, threads=None, log=False):
+    """Simulate runs lo .. hi-1 of the scenario given as TOML text; returns their rows.
+
+    log : record the time series (only to compute the ``itae_z`` column; a few % slower).
+    """
     from shipland.config.scenario import from_dict
     from shipland.sim.simulate import simulate
 
     sc = from_dict(tomllib.loads(toml_text))
-    res = simulate(sc, runs=range(lo, hi), root_seed=root_seed, log=False, threads=threads)
+    res = simulate(sc, runs=range(lo, hi), root_seed=root_seed, log=log, threads=threads)
     return result_rows(res, root_seed)
 
 
@@ -350,9 +418,13 @@ def _run_threads(pending, toml_text, root_seed, threads, on_done):
         on_done(lo, hi, run_chunk(toml_text, lo, hi, root_seed, threads=threads))
 
 
-def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
+@contextlib.contextmanager
+def dask_client(kind, value):
+    """A ``distributed.Client`` for a parsed scheduler ('local', K) or ('address', URL):
+    a LocalCluster of K single-threaded worker processes, or a running scheduler; closed
+    (and the cluster shut down) on exit. MonteCarloError if dask is missing or unreachable."""
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, LocalCluster
     except ImportError:
         raise MonteCarloError(["scheduler: dask.distributed is not installed "
                                "(pip install 'shipland[dask]')"]) from None
@@ -367,6 +439,17 @@ def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
         except (OSError, TimeoutError) as e:
             raise MonteCarloError([f"scheduler: cannot connect to {value!r}: {e}"]) from None
     try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
+    from distributed import as_completed
+
+    with dask_client(kind, value) as client:
         futures = {client.submit(run_chunk, toml_text, lo, hi, root_seed, 1, pure=False,
                                  key=f"shipland-chunk-{token}-{lo}-{hi}"): (lo, hi)
                    for lo, hi in pending}
@@ -374,10 +457,6 @@ def _run_dask(pending, toml_text, root_seed, kind, value, on_done, token):
             lo, hi = futures[fut]
             on_done(lo, hi, fut.result())
             fut.release()
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
 
 
 # --------------------------------------------------------------------------------------
