@@ -111,45 +111,55 @@ def wilson_interval(k, n, z=Z95):
     return max(0.0, center - half), min(1.0, center + half)
 
 
-def _column(rows, field, where=None):
-    """Finite values of a per-run column (rows where ``where(row)``), or None if any run
-    lacks it (e.g. itae_z of runs that were not logged)."""
-    vals = []
-    for r in rows:
-        if where is not None and not where(r):
-            continue
-        v = r.get(field)
-        if v is None or not math.isfinite(v):
-            return None
-        vals.append(v)
-    return np.array(vals, dtype=float)
+def run_columns(rows):
+    """The per-run rows as numpy columns (NaN where a row has no value): ``success`` and
+    ``touchdown`` (bool), ``radius``, ``touchdown_time_s``, ``sink_rate`` (|vz|), ``itae_z``,
+    ``peak_thrust_N``, ``saturated_fraction`` (saturated time / run length). Statistics are
+    taken on these (:func:`aggregate`), once for the whole set or per bootstrap resample."""
+    def col(field):
+        return np.array([np.nan if r.get(field) is None else float(r[field]) for r in rows], dtype=float)
+
+    sat, t_end = col("saturated_time_s"), col("t_end_s")
+    frac = np.full(len(rows), np.nan)
+    ok = np.isfinite(sat) & np.isfinite(t_end)
+    frac[ok] = np.divide(sat[ok], t_end[ok], out=np.zeros(int(ok.sum())), where=t_end[ok] > 0)
+    return {"success": np.array([bool(r["success"]) for r in rows], dtype=bool),
+            "touchdown": np.array([r["status"] == "touchdown" and r.get("radius") is not None
+                                   and math.isfinite(r["radius"]) for r in rows], dtype=bool),
+            "radius": col("radius"), "touchdown_time_s": col("touchdown_time_s"),
+            "sink_rate": np.abs(col("vz")), "itae_z": col("itae_z"),
+            "peak_thrust_N": col("peak_thrust_N"), "saturated_fraction": frac}
 
 
-def _stat(a, how):
-    if a is None or a.size == 0:
+#: summary key -> (column of :func:`run_columns`, over which runs, statistic). Over
+#: "touchdowns": None without a touchdown; over "all": None if any run lacks the value
+#: (itae_z of runs that were not logged).
+AGGREGATES = {
+    "radius_mean": ("radius", "touchdowns", "mean"),
+    "radius_p95": ("radius", "touchdowns", "p95"),
+    "radius_max": ("radius", "touchdowns", "max"),
+    "itae_z_mean": ("itae_z", "all", "mean"),
+    "itae_z_p95": ("itae_z", "all", "p95"),
+    "saturated_fraction_mean": ("saturated_fraction", "all", "mean"),
+    "saturated_fraction_max": ("saturated_fraction", "all", "max"),
+    "peak_thrust_max_N": ("peak_thrust_N", "all", "max"),
+    "peak_thrust_p95_N": ("peak_thrust_N", "all", "p95"),
+    "touchdown_time_mean_s": ("touchdown_time_s", "touchdowns", "mean"),
+    "sink_rate_p95": ("sink_rate", "touchdowns", "p95"),
+}
+
+
+def aggregate(cols, key, idx=None):
+    """Statistic ``key`` of :data:`AGGREGATES` over the runs ``idx`` (default all; indices
+    may repeat: a bootstrap resample); a float or None."""
+    column, over, how = AGGREGATES[key]
+    a = cols[column] if idx is None else cols[column][idx]
+    if over == "touchdowns":
+        a = a[cols["touchdown"] if idx is None else cols["touchdown"][idx]]
+    if a.size == 0 or np.isnan(a).any():
         return None
     return float(a.mean()) if how == "mean" else float(a.max()) if how == "max" \
         else float(np.percentile(a, 95))
-
-
-def _effort_stats(rows, n_touchdowns):
-    """Aggregates of the per-run actuator, tracking and touchdown columns (None if absent)."""
-    itae = _column(rows, "itae_z")
-    peak = _column(rows, "peak_thrust_N")
-    sat = _column(rows, "saturated_time_s")
-    t_end = _column(rows, "t_end_s")
-    frac = None
-    if sat is not None and t_end is not None:  # fraction of the run at an actuator limit
-        frac = np.divide(sat, t_end, out=np.zeros_like(sat), where=t_end > 0)
-    td = lambda r: r["status"] == "touchdown"  # noqa: E731
-    t_td = _column(rows, "touchdown_time_s", td) if n_touchdowns else None
-    vz = _column(rows, "vz", td) if n_touchdowns else None
-    return {"itae_z_mean": _stat(itae, "mean"), "itae_z_p95": _stat(itae, "p95"),
-            "saturated_fraction_mean": _stat(frac, "mean"),
-            "saturated_fraction_max": _stat(frac, "max"),
-            "peak_thrust_max_N": _stat(peak, "max"), "peak_thrust_p95_N": _stat(peak, "p95"),
-            "touchdown_time_mean_s": _stat(t_td, "mean"),
-            "sink_rate_p95": _stat(None if vz is None else np.abs(vz), "p95")}
 
 
 def summarize(rows, scenario_name="", seed=None, success_criterion=None):
@@ -158,19 +168,16 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
     counts = {s: 0 for s in FINAL_STATUSES}
     for r in rows:
         counts[r["status"]] = counts.get(r["status"], 0) + 1
-    k = sum(1 for r in rows if r["success"])
-    radii = np.array([r["radius"] for r in rows
-                      if r["status"] == "touchdown" and r["radius"] is not None
-                      and math.isfinite(r["radius"])], dtype=float)
+    cols = run_columns(rows)
+    k = int(cols["success"].sum())
+    radii = cols["radius"][cols["touchdown"]]
     lo, hi = wilson_interval(k, n)
     out = {"scenario": scenario_name, "seed": seed, "n_runs": n, "counts": counts,
            "successes": k, "success_rate": k / n if n else None, "success_ci95": [lo, hi],
-           "touchdowns": int(radii.size),
-           "radius_mean": float(radii.mean()) if radii.size else None,
-           "radius_p95": float(np.percentile(radii, 95)) if radii.size else None,
-           "radius_max": float(radii.max()) if radii.size else None,
-           "touchdowns_within_m": {f"{R:g}": int(np.sum(radii <= R)) for R in RADII}}
-    out.update(_effort_stats(rows, radii.size))
+           "touchdowns": int(radii.size)}
+    out.update({key: aggregate(cols, key) for key in ("radius_mean", "radius_p95", "radius_max")})
+    out["touchdowns_within_m"] = {f"{R:g}": int(np.sum(radii <= R)) for R in RADII}
+    out.update({key: aggregate(cols, key) for key in AGGREGATES if key not in out})
     if success_criterion is not None:
         out["success_criterion"] = success_criterion
     return out

@@ -64,15 +64,16 @@ from pathlib import Path
 import numpy as np
 
 from shipland.config.schema import ScenarioError, short, to_dict, to_toml
-from shipland.experiments.montecarlo import (MonteCarloError, dask_client, parse_scheduler,
-                                             run_chunk, summarize)
+from shipland.experiments.montecarlo import (MonteCarloError, aggregate, dask_client,
+                                             parse_scheduler, run_chunk, run_columns, summarize,
+                                             wilson_interval)
 
 FORMAT = "shipland-tune/1"
 TIMING_KEYS = ("timing",)  # the only non-reproducible key of summary.json
 DEFAULT_OBJECTIVE = "maximize:success_ci95_low"
 BOOTSTRAP = 2000  # paired bootstrap resamples of the held-out improvement
 PARETO_MAX = 8    # Pareto members evaluated on held-out runs
-BIG = 1e12        # constraint violation of a metric that could not be computed
+BIG = 1e12        # |value| of a metric that could not be computed (objective: worst; constraint: violated)
 HEARTBEAT = (5, 30)  # s: trial heartbeat interval, and silence after which a trial is stale
 
 
@@ -84,47 +85,64 @@ class TuneError(MonteCarloError):
 # metrics, objectives and constraints
 # --------------------------------------------------------------------------------------
 
-def _ci(i):
-    return lambda s: s["success_ci95"][i]
+def _wilson(j):
+    def f(c, idx):
+        ok = c["success"] if idx is None else c["success"][idx]
+        return wilson_interval(int(ok.sum()), ok.size)[j] if ok.size else None
+    return f
 
 
-def _touchdown_rate(s):
-    return s["touchdowns"] / s["n_runs"] if s["n_runs"] else None
+def _rate(column):
+    def f(c, idx):
+        ok = c[column] if idx is None else c[column][idx]
+        return float(ok.mean()) if ok.size else None
+    return f
 
 
-#: METRIC -> (value from a ``montecarlo.summarize`` dict, unit, meaning). None = not
-#: computable for these runs (e.g. radius statistics without a touchdown): the worst value.
+def _agg(key):
+    return lambda c, idx: aggregate(c, key, idx)
+
+
+#: METRIC -> (statistic of the per-run columns ``montecarlo.run_columns`` over the runs
+#: ``idx`` (None: all), unit, meaning): the same statistics as ``montecarlo.summarize``.
+#: None = not computable for these runs (radius statistics without a touchdown; itae
+#: without a log): the worst value for an objective, a violation for a constraint.
 METRICS = {
-    "success_rate": (lambda s: s["success_rate"], "", "fraction of runs that land within the "
-                     "success criterion (mission.success_radius, max_sink_rate, max_attitude_deg)"),
-    "success_ci95_low": (_ci(0), "", "lower end of the Wilson 95 % interval of the success rate"),
-    "success_ci95_high": (_ci(1), "", "upper end of the Wilson 95 % interval of the success rate"),
-    "touchdown_rate": (_touchdown_rate, "", "fraction of runs that touch down (any radius)"),
-    "radius_mean": (lambda s: s["radius_mean"], "m", "mean touchdown radius |(x, y)| (touchdowns)"),
-    "radius_p95": (lambda s: s["radius_p95"], "m", "95th percentile of the touchdown radius"),
-    "radius_max": (lambda s: s["radius_max"], "m", "largest touchdown radius"),
-    "sink_rate_p95": (lambda s: s["sink_rate_p95"], "m/s", "95th percentile of |sink rate| at touchdown"),
-    "touchdown_time": (lambda s: s["touchdown_time_mean_s"], "s", "mean touchdown time"),
-    "itae_z": (lambda s: s["itae_z_mean"], "m s^2", "mean over runs of the ITAE of the relative "
+    "success_rate": (_rate("success"), "", "fraction of runs that land within the success "
+                     "criterion (mission.success_radius, max_sink_rate, max_attitude_deg)"),
+    "success_ci95_low": (_wilson(0), "", "lower end of the Wilson 95 % interval of the success rate"),
+    "success_ci95_high": (_wilson(1), "", "upper end of the Wilson 95 % interval of the success rate"),
+    "touchdown_rate": (_rate("touchdown"), "", "fraction of runs that touch down (any radius)"),
+    "radius_mean": (_agg("radius_mean"), "m", "mean touchdown radius |(x, y)| (touchdowns)"),
+    "radius_p95": (_agg("radius_p95"), "m", "95th percentile of the touchdown radius"),
+    "radius_max": (_agg("radius_max"), "m", "largest touchdown radius"),
+    "sink_rate_p95": (_agg("sink_rate_p95"), "m/s", "95th percentile of |sink rate| at touchdown"),
+    "touchdown_time": (_agg("touchdown_time_mean_s"), "s", "mean touchdown time"),
+    "itae_z": (_agg("itae_z_mean"), "m s^2", "mean over runs of the ITAE of the relative "
                "height error (metrics.errors; the runs are logged for it)"),
-    "itae_z_p95": (lambda s: s["itae_z_p95"], "m s^2", "95th percentile over runs of ITAE_z"),
-    "saturated_fraction": (lambda s: s["saturated_fraction_mean"], "", "mean fraction of the run "
+    "itae_z_p95": (_agg("itae_z_p95"), "m s^2", "95th percentile over runs of ITAE_z"),
+    "saturated_fraction": (_agg("saturated_fraction_mean"), "", "mean fraction of the run "
                            "with an actuator at its limit (robust mode)"),
-    "saturated_fraction_max": (lambda s: s["saturated_fraction_max"], "", "largest such fraction"),
-    "peak_thrust": (lambda s: s["peak_thrust_max_N"], "N", "largest main-rotor thrust |T_m| of any run"),
-    "peak_thrust_p95": (lambda s: s["peak_thrust_p95_N"], "N", "95th percentile of the per-run peak |T_m|"),
+    "saturated_fraction_max": (_agg("saturated_fraction_max"), "", "largest such fraction"),
+    "peak_thrust": (_agg("peak_thrust_max_N"), "N", "largest main-rotor thrust |T_m| of any run"),
+    "peak_thrust_p95": (_agg("peak_thrust_p95_N"), "N", "95th percentile of the per-run peak |T_m|"),
 }
 NEEDS_LOG = ("itae_z", "itae_z_p95")
 DIRECTIONS = ("maximize", "minimize")
 
 
-def metric_values(summary):
-    """{METRIC: float or None} of a Monte-Carlo summary."""
+def metric_values(cols, idx=None):
+    """{METRIC: float or None} of per-run columns (``montecarlo.run_columns``), runs ``idx``."""
     out = {}
     for name, (get, _, _) in METRICS.items():
-        v = get(summary)
+        v = get(cols, idx)
         out[name] = None if v is None or not math.isfinite(v) else float(v)
     return out
+
+
+def rows_metrics(rows):
+    """{METRIC: float or None} of per-run rows."""
+    return metric_values(run_columns(rows))
 
 
 @dataclass(frozen=True)
@@ -137,10 +155,11 @@ class Objective:
         return f"{self.direction}:{self.metric}"
 
     def value(self, metrics):
-        """The value given to Optuna (the worst one if the metric is not computable)."""
+        """The value given to Optuna (-BIG or +BIG, the worst, if it is not computable:
+        finite, so the samplers' arithmetic stays finite)."""
         v = metrics[self.metric]
         if v is None:
-            return -math.inf if self.direction == "maximize" else math.inf
+            return -BIG if self.direction == "maximize" else BIG
         return v
 
     def better(self, a, b):
@@ -300,20 +319,31 @@ def open_storage(url, heartbeat=HEARTBEAT):
 
     kwargs = {"connect_args": {"timeout": 60}} if make_url(url).get_backend_name() == "sqlite" \
         else {"pool_pre_ping": True}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        try:
-            return optuna.storages.RDBStorage(
-                url, engine_kwargs=kwargs, heartbeat_interval=heartbeat[0],
-                grace_period=heartbeat[1],
-                heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(max_retry=3))
-        except ImportError as e:
-            raise TuneError([f"--storage {redact(url)}: its database driver is not installed "
-                             f"({type(e).__name__}: {e})"]) from None
-        except Exception as e:  # noqa: BLE001 - SQLAlchemy/Optuna errors: the storage is unusable
-            msg = " ".join(str(e).split("\n")[0].split())[:200]
-            raise TuneError([f"--storage {redact(url)}: cannot open the storage "
-                             f"({type(e).__name__}: {msg})"]) from None
+    from sqlalchemy.exc import IntegrityError, OperationalError
+
+    for attempt in range(6):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            try:
+                return optuna.storages.RDBStorage(
+                    url, engine_kwargs=kwargs, heartbeat_interval=heartbeat[0],
+                    grace_period=heartbeat[1],
+                    heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(max_retry=3))
+            except ImportError as e:
+                raise TuneError([f"--storage {redact(url)}: its database driver is not installed "
+                                 f"({type(e).__name__}: {e})"]) from None
+            except Exception as e:  # noqa: BLE001 - SQLAlchemy/Optuna errors: the storage is unusable
+                # two processes creating the same new storage at once: one of them loses the
+                # race to create the schema tables; the schema exists a moment later
+                racing = isinstance(e, IntegrityError) or (
+                    isinstance(e, OperationalError)
+                    and ("locked" in str(e) or "already exists" in str(e)))
+                if racing and attempt < 5:
+                    time.sleep(0.2 * (attempt + 1))
+                    continue
+                msg = " ".join(str(e).split("\n")[0].split())[:200]
+                raise TuneError([f"--storage {redact(url)}: cannot open the storage "
+                                 f"({type(e).__name__}: {msg})"]) from None
 
 
 # --------------------------------------------------------------------------------------
@@ -417,25 +447,23 @@ class _Runner:
 # statistics of the held-out comparison
 # --------------------------------------------------------------------------------------
 
-def _summary_metric(rows, metric):
-    return metric_values(summarize(rows))[metric]
-
-
 def paired_bootstrap(base_rows, new_rows, metric, seed, n=BOOTSTRAP):
     """Change of ``metric`` (new - base) on the same runs, with a 95 % percentile interval
     from ``n`` paired resamples of the runs (fixed seed: reproducible). None if the metric
     cannot be computed on the full sets."""
-    a, b = _summary_metric(base_rows, metric), _summary_metric(new_rows, metric)
+    if [r["run"] for r in base_rows] != [r["run"] for r in new_rows]:
+        raise ValueError("paired bootstrap needs the same runs in both sets")
+    get = METRICS[metric][0]
+    cb, cn = run_columns(base_rows), run_columns(new_rows)
+    a, b = get(cb, None), get(cn, None)
     if a is None or b is None:
         return None
-    assert [r["run"] for r in base_rows] == [r["run"] for r in new_rows]
     rng = np.random.default_rng(seed)
     k = len(base_rows)
     deltas = []
     for _ in range(n):
         idx = rng.integers(0, k, k)
-        x = _summary_metric([base_rows[i] for i in idx], metric)
-        y = _summary_metric([new_rows[i] for i in idx], metric)
+        x, y = get(cb, idx), get(cn, idx)
         if x is not None and y is not None:
             deltas.append(y - x)
     if not deltas:
@@ -445,12 +473,13 @@ def paired_bootstrap(base_rows, new_rows, metric, seed, n=BOOTSTRAP):
             "resamples": len(deltas)}
 
 
-def _side(summary):
-    """The reported part of a Monte-Carlo summary (in-sample or held-out)."""
+def _side(rows):
+    """The reported part of the Monte-Carlo summary of ``rows`` (in-sample or held-out)."""
+    summary = summarize(rows)
     keep = ("n_runs", "successes", "success_rate", "success_ci95", "counts", "touchdowns",
             "radius_mean", "radius_p95", "radius_max")
     out = {k: summary[k] for k in keep}
-    out["metrics"] = metric_values(summary)
+    out["metrics"] = rows_metrics(rows)
     return out
 
 
@@ -484,16 +513,19 @@ def _pruner(optuna, name, chunk, runs):
     return optuna.pruners.NopPruner()
 
 
-def _constraints_func(trial):
-    return trial.user_attrs.get("constraints", [])
+def _eval(trial):
+    """What a trial recorded (user attribute 'eval'): pid, runs, metrics, summary,
+    constraint violations, invalid (error lines of an invalid combination)."""
+    return trial.user_attrs.get("eval") or {}
 
 
-def _sampler(optuna, objectives, constraints, seed, trials):
-    cf = _constraints_func if constraints else None
+def _sampler(optuna, objectives, seed, trials):
+    """TPE (one objective) or NSGA-II (several). Constraints reach both through
+    ``Trial.set_constraint`` (Optuna 5's replacement of the deprecated ``constraints_func``)."""
     if len(objectives) == 1:
-        return optuna.samplers.TPESampler(seed=seed, constraints_func=cf)
+        return optuna.samplers.TPESampler(seed=seed)
     pop = max(4, min(50, trials // 5))
-    return optuna.samplers.NSGAIISampler(seed=seed, constraints_func=cf, population_size=pop)
+    return optuna.samplers.NSGAIISampler(seed=seed, population_size=pop)
 
 
 def _check_out_dir(out_dir, manifest):
@@ -662,7 +694,7 @@ def run_tune(scenario, source, *, trials, runs, out_dir, objectives=None, constr
         probe = optuna.create_study(storage=store, study_name=study_name, load_if_exists=True,
                                     directions=[o.direction for o in objs])
         n_existing = len(probe.get_trials(deepcopy=False))
-        sampler = _sampler(optuna, objs, cons, root_seed + n_existing, trials)
+        sampler = _sampler(optuna, objs, root_seed + n_existing, trials)
         study = optuna.load_study(study_name=study_name, storage=store, sampler=sampler,
                                   pruner=_pruner(optuna, pruner_used, chunk, runs))
         if study.user_attrs.get("shipland") is None:
@@ -708,30 +740,36 @@ def _make_objective(sc, dims, objs, cons, runs, chunk, runner, multi, optuna):
             return trial.suggest_int(d.key, int(d.low), int(d.high), log=d.log)
         return trial.suggest_float(d.key, d.low, d.high, log=d.log)
 
+    def record(trial, ev):
+        # one storage write per trial (sqlite commits are slow): at its end or when pruned
+        trial.set_user_attr("eval", ev)
+        for c, v in zip(cons, ev["constraints"]):
+            trial.set_constraint(c.text, v)  # read by the samplers and by best_trial(s)
+
     def objective(trial):
         params = {d.key: suggest(trial, d) for d in dims}
-        trial.set_user_attr("pid", os.getpid())  # which process ran it (several may share a study)
+        ev = {"pid": os.getpid(), "runs": 0, "metrics": {}, "constraints": [BIG] * len(cons)}
         try:
             tuned = tuned_scenario(sc, dims, params)
         except ScenarioError as e:
             # an invalid combination (e.g. an observer gain condition): pruned, worst for TPE
-            trial.set_user_attr("invalid", e.errors[:3])
-            trial.set_user_attr("constraints", [BIG] * len(cons))
+            ev["invalid"] = e.errors[:3]
+            record(trial, ev)
             raise optuna.TrialPruned(f"invalid scenario: {e.errors[0]}") from None
         toml_text = tuned.to_toml()
         rows = []
         for lo, hi in chunks(0, runs, chunk):
             rows += runner.run(toml_text, lo, hi)
-            s = summarize(rows)
-            m = metric_values(s)
-            trial.set_user_attr("runs", len(rows))
-            trial.set_user_attr("metrics", m)
-            trial.set_user_attr("summary", _finite(_side(s)))
-            trial.set_user_attr("constraints", [c.violation(m) for c in cons])
+            m = rows_metrics(rows)
+            ev.update(runs=len(rows), metrics=m, constraints=[c.violation(m) for c in cons])
             if not multi and hi < runs:
                 trial.report(objs[0].value(m), step=hi)
                 if trial.should_prune():
+                    ev["summary"] = _finite(_side(rows))
+                    record(trial, ev)
                     raise optuna.TrialPruned()
+        ev["summary"] = _finite(_side(rows))
+        record(trial, ev)
         vals = [o.value(m) for o in objs]
         return vals if multi else vals[0]
 
@@ -766,19 +804,38 @@ def _search(study, objective, n_trials, timeout, n_jobs, objs, progress, optuna)
             bar.set_postfix_str(post, refresh=False)
             bar.refresh()
 
+    pending = [0]  # trials this process is about to create (not yet in the storage)
+
     def loop():
         while True:
             if deadline is not None and time.perf_counter() >= deadline:
                 return
             optuna.storages.fail_stale_trials(study)
-            c = _counts(study, optuna)
-            if c["finished"] >= n_trials:
-                return
-            if c["finished"] + c["running"] >= n_trials:
-                time.sleep(0.5)  # the last trials are running elsewhere: wait for them
+            with lock:
+                c = _counts(study, optuna)
+                if c["finished"] >= n_trials:
+                    return
+                busy = c["finished"] + c["running"] + pending[0] >= n_trials
+                if not busy:
+                    pending[0] += 1
+            if busy:
+                time.sleep(0.5)  # the last trials are running (here or elsewhere): wait for them
                 continue
-            study.optimize(objective, n_trials=1, catch=(), callbacks=[show],
-                           gc_after_trial=False, show_progress_bar=False)
+            started = [False]
+
+            def counted(trial):
+                with lock:
+                    pending[0] -= 1  # the trial is in the storage (running) from here on
+                    started[0] = True
+                return objective(trial)
+
+            try:
+                study.optimize(counted, n_trials=1, catch=(), callbacks=[show],
+                               gc_after_trial=False, show_progress_bar=False)
+            finally:
+                with lock:
+                    if not started[0]:  # the objective never ran (e.g. a sampler error)
+                        pending[0] -= 1
 
     show(study)
     try:
@@ -836,10 +893,11 @@ def _trials_table(study, dims, objs, cons, pareto_numbers, optuna):
     best = None
     cell = lambda v: "" if v is None else repr(float(v)) if isinstance(v, (float, int)) and not isinstance(v, bool) else str(v)  # noqa: E731
     for t in trials:
-        metrics = t.user_attrs.get("metrics") or {}
-        viol = t.user_attrs.get("constraints") or []
+        ev = _eval(t)
+        metrics = ev.get("metrics") or {}
+        viol = [t.constraints.get(c.text, BIG) for c in cons]
         feasible = t.state == S.COMPLETE and all(v <= 0 for v in viol)
-        row = [t.number, t.state.name.lower(), t.user_attrs.get("runs", 0),
+        row = [t.number, t.state.name.lower(), ev.get("runs", 0),
                cell(t.duration.total_seconds() if t.duration else None)]
         row += [cell(_trial_value(t, i, optuna)) for i in range(len(objs))]
         row += [cell(metrics.get(c.metric)) for c in cons]
@@ -853,19 +911,23 @@ def _trials_table(study, dims, objs, cons, pareto_numbers, optuna):
         row += [cell(t.params.get(d.key)) for d in dims]
         row += [cell(metrics.get(m)) for m in metric_names]
         row.append("1" if t.user_attrs.get("baseline") else "0")
-        row.append("; ".join(t.user_attrs.get("invalid", [])))
+        row.append("; ".join(ev.get("invalid", [])))
         w.writerow(row)
     return buf.getvalue()
 
 
 def _importances(study, objs, optuna, dims):
+    """Optuna's parameter importances (PED-ANOVA, its default) of each objective."""
     out = {}
     if len(dims) == 1:
         return {o.text: {dims[0].key: 1.0} for o in objs}
     for i, o in enumerate(objs):
+        sign = -1.0 if o.direction == "maximize" else 1.0  # PED-ANOVA ranks low targets as good
         try:
-            imp = optuna.importance.get_param_importances(
-                study, target=(lambda t, i=i: t.values[i]) if len(objs) > 1 else None)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                imp = optuna.importance.get_param_importances(
+                    study, target=(lambda t, i=i, sign=sign: sign * t.values[i]) if len(objs) > 1 else None)
             out[o.text] = {k: float(v) for k, v in imp.items()}
         except Exception as e:  # noqa: BLE001 - too few or constant trials: reported, not fatal
             out[o.text] = {"error": f"{type(e).__name__}: {e}"[:200]}
@@ -902,8 +964,7 @@ def _finish(study, sc, source, dims, objs, cons, runs, holdout, chunk, runner, o
     base_ho = runner.run_all(base_text, ho_lo, ho_hi, chunk) if holdout else []
     baseline = {"label": "baseline (hand-tuned)", "trial": None,
                 "params": {d.key: _space_value(sc, d) for d in dims},
-                "in_sample": _side(summarize(base_in)),
-                "held_out": _side(summarize(base_ho)) if holdout else None}
+                "in_sample": _side(base_in), "held_out": _side(base_ho) if holdout else None}
     evaluation["baseline"] = baseline
     chosen = None
     for k, t in enumerate(candidates):
@@ -911,14 +972,14 @@ def _finish(study, sc, source, dims, objs, cons, runs, holdout, chunk, runner, o
         text = tuned.to_toml()
         ho = runner.run_all(text, ho_lo, ho_hi, chunk) if holdout else []
         entry = {"label": f"trial {t.number}", "trial": t.number, "params": dict(t.params),
-                 "values": list(t.values), "in_sample": t.user_attrs.get("summary"),
-                 "held_out": _side(summarize(ho)) if holdout else None}
+                 "values": list(t.values), "in_sample": _eval(t).get("summary"),
+                 "held_out": _side(ho) if holdout else None}
         if holdout:
             entry["improvement_held_out"] = {
                 m: paired_bootstrap(base_ho, ho, m, int(sc.sim.seed))
                 for m in dict.fromkeys([o.metric for o in objs] + ["success_rate"])}
             entry["improvement_in_sample"] = {
-                m: _delta(baseline["in_sample"]["metrics"][m], (t.user_attrs.get("metrics") or {}).get(m))
+                m: _delta(baseline["in_sample"]["metrics"][m], (_eval(t).get("metrics") or {}).get(m))
                 for m in dict.fromkeys([o.metric for o in objs] + ["success_rate"])}
         desc = (f"{sc.name} tuned by shipland tune (trial {t.number} of study {study.study_name}: "
                 f"{', '.join(o.text for o in objs)}; {runs} runs per trial, seed {sc.sim.seed})")

@@ -15,6 +15,7 @@ import json
 import math
 from pathlib import Path
 
+from shipland.experiments.tune import BIG  # the value of a metric that could not be computed
 from shipland.plotting.style import figure, save
 
 C_DONE, C_PRUNED, C_INFEASIBLE, C_BEST, C_BASE = "tab:blue", "tab:orange", "0.6", "black", "tab:red"
@@ -25,7 +26,7 @@ def _num(v):
         x = float(v)
     except (TypeError, ValueError):
         return None
-    return x if math.isfinite(x) else None
+    return x if math.isfinite(x) and abs(x) < BIG else None
 
 
 def read_trials(out_dir):
