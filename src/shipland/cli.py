@@ -378,8 +378,9 @@ def _tune_lines(s):
         lines.append(f"verdict    {'wins' if v['wins'] else 'does not win'} on held-out runs: {v['why']}")
     if s.get("note"):
         lines.append(f"note       {s['note']}")
-    lines.append(f"timing     {t['elapsed_s']:.1f} s, {t['runs_simulated']} runs simulated, "
-                 f"{_fmt(t['runs_per_s'])} runs/s")
+    lines.append(f"timing     {t['elapsed_s']:.1f} s in all, {t['runs_simulated']} runs "
+                 f"({_fmt(t['runs_per_s'])} runs/s); search {t['search_s']:.1f} s, "
+                 f"{t['search_runs']} runs ({_fmt(t['search_runs_per_s'])} runs/s)")
     return lines
 
 

@@ -137,3 +137,17 @@ def test_scenario_errors_and_tune_errors_together(capsys, tmp_path):
     lines = err.strip().splitlines()
     assert any("sim.duration" in x for x in lines) and any("unknown metric 'nope'" in x for x in lines)
     assert not (tmp_path / "o").exists()
+
+
+def test_the_space_can_come_from_the_scenario(capsys, tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('base = "mc-d1"\n[tune.space]\n"control.alpha[4]" = "0.5:5:log"\n'
+                 'mission.z_touchdown = "0.005:0.02"\n')
+    out = tmp_path / "o"
+    code, _, err = cli(capsys, "tune", str(f), "--trials", "2", "--runs", "2", "-q", *SETS,
+                       "--holdout", "0", "--out", str(out))
+    assert code == 0, err
+    s = json.loads((out / "summary.json").read_text())
+    assert [d["key"] for d in s["space"]] == ["control.alpha[4]", "mission.z_touchdown"]
+    assert s["space"][0]["log"] and not s["space"][1]["log"]
+    assert f'base = "{f.resolve()}"' in (out / "best.toml").read_text()

@@ -8,12 +8,13 @@ simulated in chunks; after each chunk the first objective, computed on the runs 
 reported to Optuna's pruner, which can stop a hopeless trial after its first chunk (one
 objective only: Optuna does not prune multi-objective studies).
 
-Objectives and constraints are computed from the Monte-Carlo summary of the trial's runs
-(``montecarlo.summarize``): ``DIRECTION:METRIC`` with a metric of :data:`METRICS`
-(``maximize:success_ci95_low``, ``minimize:radius_p95``, ``minimize:itae_z``); one
-objective uses TPE, several NSGA-II (a Pareto front). Constraints ``METRIC<=BOUND`` /
-``METRIC>=BOUND`` go to the sampler's ``constraints_func``; the best trial and the Pareto
-front are chosen among feasible trials only.
+Objectives and constraints are statistics of the trial's per-run rows (:data:`METRICS`,
+computed on ``montecarlo.run_columns`` with ``montecarlo.aggregate``: the statistics of
+``montecarlo.summarize``): ``DIRECTION:METRIC`` (``maximize:success_ci95_low``,
+``minimize:radius_p95``, ``minimize:itae_z``); one objective uses TPE, several NSGA-II (a
+Pareto front). Constraints ``METRIC<=BOUND`` / ``METRIC>=BOUND`` are recorded with
+``Trial.set_constraint`` (Optuna 5's replacement of ``constraints_func``; both samplers
+use them); the best trial and the Pareto front are chosen among feasible trials only.
 
 Honest evaluation: after the search the hand-tuned scenario (the *baseline*) and the best
 trial (or the first ``pareto_max`` members of the Pareto front) are simulated again on
@@ -712,6 +713,7 @@ def run_tune(scenario, source, *, trials, runs, out_dir, objectives=None, constr
             objective = _make_objective(scenario, dims, objs, cons, runs, chunk, runner,
                                         multi, optuna)
             search_s = _search(study, objective, trials, timeout, n_jobs, objs, progress, optuna)
+            search_runs = runner.runs_simulated
             result = _finish(study, scenario, source, dims, objs, cons, runs, holdout, chunk,
                              runner, optuna, config, manifest)
         finally:
@@ -722,6 +724,8 @@ def run_tune(scenario, source, *, trials, runs, out_dir, objectives=None, constr
     rows_csv_text, summary, tomls = result
     elapsed = time.perf_counter() - t_start
     summary["timing"] = {"elapsed_s": elapsed, "search_s": search_s,
+                         "search_runs": search_runs,
+                         "search_runs_per_s": search_runs / search_s if search_s > 0 else None,
                          "runs_simulated": runner.runs_simulated,
                          "runs_per_s": runner.runs_simulated / elapsed if elapsed > 0 else None,
                          "scheduler": scheduler or "threads", "parallel_trials": n_jobs,
