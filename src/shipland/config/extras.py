@@ -15,6 +15,8 @@ EXTRAS = {
     "report": (("plotly",), "the interactive HTML report"),
     "dask": (("distributed",), "a dask scheduler"),
     "rl": (("gymnasium",), "the Gymnasium environment shipland.envs"),
+    "tune": (("optuna",), "gain tuning (shipland tune)"),
+    "hydro": (("capytaine",), "regenerating the hull RAO file (the simulator reads the shipped one)"),
 }
 
 

@@ -18,9 +18,10 @@ import numpy as np
 
 from shipland.control import deck_predictor as dp
 from shipland.control.observers import observer_gain_errors
-from shipland.config.schema import (ScenarioError, annotated_toml, build, section, short, spec,
+from shipland.config.schema import (ScenarioError, annotated_toml, build, section, short, space_table, spec,
                                     suggest, table, to_dict, to_toml)
 from shipland.disturbances import sea as spectral_sea
+from shipland.config import space as tune_space
 from shipland.disturbances.turbulence import DEFAULT_L, DEFAULT_V_WIND
 from shipland.disturbances.wind import (PAPER_WIND_BASE_CONDITION_1, PAPER_WIND_C,
                                         PAPER_WIND_OMEGA)
@@ -394,6 +395,13 @@ class DispersionSpec:
 
 
 @dataclass(frozen=True)
+class TuneSpec:
+    space: dict = space_table("search space of `shipland tune` (used only by it), LOW and HIGH "
+                              "in each field's unit; a list item as \"control.alpha[0]\", a user "
+                              "gain as \"control.user.NAME\" (docs/tuning.md)")
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str = spec("custom", "", "scenario name (names the default output directory)",
                      pattern=NAME_PATTERN, max_len=NAME_MAX)
@@ -414,6 +422,7 @@ class Scenario:
     noise: NoiseSpec = section(NoiseSpec)
     actuator: ActuatorSpec = section(ActuatorSpec)
     dispersion: DispersionSpec = section(DispersionSpec)
+    tune: TuneSpec = section(TuneSpec)
 
     def to_toml(self):
         return to_toml(to_dict(self)) + "\n"
@@ -658,6 +667,12 @@ def _sea_errors(sc):
     return errors
 
 
+def _tune_errors(sc):
+    """[tune.space]: every key a tunable number of this scenario, every range valid."""
+    _, errors = tune_space.parse_space(sc.tune.space, Scenario, sc, where="tune.space")
+    return errors
+
+
 def structural_errors(sc):
     """Cross-field rules of the paper and of the engine, one message per violation.
 
@@ -673,6 +688,7 @@ def structural_errors(sc):
     errors += _limit_errors(sc)
     errors += _mission_errors(sc)
     errors += _sea_errors(sc)
+    errors += _tune_errors(sc)
     return errors
 
 

@@ -6,7 +6,9 @@ chunks of consecutive run indices and writes into ``out_dir``::
     manifest.json          what the directory holds: scenario hash, n_runs, seed (written first)
     scenario.toml          the fully resolved scenario (sim.seed = the root seed)
     chunks/chunk-LO-HI.csv per-run rows of runs LO .. HI-1 (one file per finished chunk)
-    landings.csv           one row per run, sorted by run
+    landings.csv           one row per run, sorted by run (``FIELDS``: status, touchdown,
+                           peak thrust, saturated time, truth draws; itae_z left empty:
+                           the runs are not logged)
     landing_points.png     touchdown points xi_1 - xi_2 in the x-y plane (Fig. 14 style)
     summary.json           success rate (Wilson 95 % interval), radius statistics,
                            counts per status, runs_per_s (written last: marks completion)
@@ -41,6 +43,7 @@ get the scenario as TOML text and rebuild it (no pickled dataclasses); the rows 
 back to this process, which alone writes files (workers need no shared disk).
 """
 
+import contextlib
 import csv
 import hashlib
 import io
@@ -62,12 +65,17 @@ from shipland.experiments.schedulers import (DEFAULT_CONNECT_TIMEOUT, SchedulerE
                                              timeout_errors)
 from shipland.sim.realize import DRAW_NAMES
 
-FORMAT = "shipland-montecarlo/3"  # /3: deck state at touchdown and the wait time
+FORMAT = "shipland-montecarlo/3"  # /3: deck state at touchdown, the wait time, actuator use
 #: the truth draws of each run (model uncertainty the controller does not know)
 DRAW_FIELDS = DRAW_NAMES
 TOUCHDOWN_FIELDS = ("touchdown_time_s", "x", "y", "radius", "vz", "phi", "theta", "psi",
                     "deck_phi", "deck_theta", "deck_vz")  # empty without a touchdown
-MISSION_FLOATS = ("hover_time_s", "peak_tilt_deg", "peak_thrust_N", "wait_s")
+#: per-run mission, actuator use and tracking quality: peak |T_m| [N] and time at an
+#: actuator limit [s] (run summary, always), ITAE of the relative height error [m s^2]
+#: (only when the runs were logged: ``run_chunk(..., log=True)``, as ``shipland tune``
+#: does for itae objectives), the wait for a landing window [s]
+EFFORT_FIELDS = ("peak_thrust_N", "saturated_time_s", "itae_z")
+MISSION_FLOATS = ("hover_time_s", "peak_tilt_deg") + EFFORT_FIELDS + ("wait_s",)
 INT_FIELDS = ("run", "seed", "attempts", "wave_offs")
 FLOAT_FIELDS = TOUCHDOWN_FIELDS + ("t_end_s",) + MISSION_FLOATS + DRAW_FIELDS
 FIELDS = (("run", "seed", "status", "success", "crashed") + TOUCHDOWN_FIELDS
@@ -116,32 +124,79 @@ def wilson_interval(k, n, z=Z95):
     return max(0.0, center - half), min(1.0, center + half)
 
 
+def run_columns(rows):
+    """The per-run rows as numpy columns (NaN where a row has no value): ``success`` and
+    ``touchdown`` (bool), ``radius``, ``touchdown_time_s``, ``sink_rate`` (|vz|), ``itae_z``,
+    ``peak_thrust_N``, ``saturated_fraction`` (saturated time / run length). Statistics are
+    taken on these (:func:`aggregate`), once for the whole set or per bootstrap resample."""
+    def col(field):
+        return np.array([np.nan if r.get(field) is None else float(r[field]) for r in rows], dtype=float)
+
+    sat, t_end = col("saturated_time_s"), col("t_end_s")
+    frac = np.full(len(rows), np.nan)
+    ok = np.isfinite(sat) & np.isfinite(t_end)
+    frac[ok] = np.divide(sat[ok], t_end[ok], out=np.zeros(int(ok.sum())), where=t_end[ok] > 0)
+    return {"success": np.array([bool(r["success"]) for r in rows], dtype=bool),
+            "touchdown": np.array([r["status"] == "touchdown" and r.get("radius") is not None
+                                   and math.isfinite(r["radius"]) for r in rows], dtype=bool),
+            "radius": col("radius"), "touchdown_time_s": col("touchdown_time_s"),
+            "sink_rate": np.abs(col("vz")), "itae_z": col("itae_z"),
+            "peak_thrust_N": col("peak_thrust_N"), "saturated_fraction": frac}
+
+
+#: summary key -> (column of :func:`run_columns`, over which runs, statistic). Over
+#: "touchdowns": None without a touchdown; over "all": None if any run lacks the value
+#: (itae_z of runs that were not logged).
+AGGREGATES = {
+    "radius_mean": ("radius", "touchdowns", "mean"),
+    "radius_p95": ("radius", "touchdowns", "p95"),
+    "radius_max": ("radius", "touchdowns", "max"),
+    "itae_z_mean": ("itae_z", "all", "mean"),
+    "itae_z_p95": ("itae_z", "all", "p95"),
+    "saturated_fraction_mean": ("saturated_fraction", "all", "mean"),
+    "saturated_fraction_max": ("saturated_fraction", "all", "max"),
+    "peak_thrust_max_N": ("peak_thrust_N", "all", "max"),
+    "peak_thrust_p95_N": ("peak_thrust_N", "all", "p95"),
+    "touchdown_time_mean_s": ("touchdown_time_s", "touchdowns", "mean"),
+    "sink_rate_p95": ("sink_rate", "touchdowns", "p95"),
+}
+
+
+def aggregate(cols, key, idx=None):
+    """Statistic ``key`` of :data:`AGGREGATES` over the runs ``idx`` (default all; indices
+    may repeat: a bootstrap resample); a float or None."""
+    column, over, how = AGGREGATES[key]
+    a = cols[column] if idx is None else cols[column][idx]
+    if over == "touchdowns":
+        a = a[cols["touchdown"] if idx is None else cols["touchdown"][idx]]
+    if a.size == 0 or np.isnan(a).any():
+        return None
+    return float(a.mean()) if how == "mean" else float(a.max()) if how == "max" \
+        else float(np.percentile(a, 95))
+
+
 def summarize(rows, scenario_name="", seed=None, success_criterion=None):
     """Summary statistics of per-run rows (the reproducible part of summary.json)."""
     n = len(rows)
     counts = {s: 0 for s in FINAL_STATUSES}
     for r in rows:
         counts[r["status"]] = counts.get(r["status"], 0) + 1
-    k = sum(1 for r in rows if r["success"])
-    radii = np.array([r["radius"] for r in rows
-                      if r["status"] == "touchdown" and r["radius"] is not None
-                      and math.isfinite(r["radius"])], dtype=float)
+    cols = run_columns(rows)
+    k = int(cols["success"].sum())
+    radii = cols["radius"][cols["touchdown"]]
     lo, hi = wilson_interval(k, n)
     crashed = sum(1 for r in rows if r["crashed"])
-    sink = np.array([abs(r["vz"]) for r in rows if r["status"] == "touchdown"], dtype=float)
     out = {"scenario": scenario_name, "seed": seed, "n_runs": n, "counts": counts,
            "successes": k, "success_rate": k / n if n else None, "success_ci95": [lo, hi],
            "landed": k, "crashed": crashed, "safe": n - crashed,
            "safe_rate": (n - crashed) / n if n else None,
            "safe_ci95": list(wilson_interval(n - crashed, n)),
-           "sink_rate_p95": float(np.percentile(sink, 95)) if sink.size else None,
            "attempts_mean": float(np.mean([r["attempts"] for r in rows])) if n else None,
            "wave_offs": int(sum(r["wave_offs"] for r in rows)),
-           "touchdowns": int(radii.size),
-           "radius_mean": float(radii.mean()) if radii.size else None,
-           "radius_p95": float(np.percentile(radii, 95)) if radii.size else None,
-           "radius_max": float(radii.max()) if radii.size else None,
-           "touchdowns_within_m": {f"{R:g}": int(np.sum(radii <= R)) for R in RADII}}
+           "touchdowns": int(radii.size)}
+    out.update({key: aggregate(cols, key) for key in ("radius_mean", "radius_p95", "radius_max")})
+    out["touchdowns_within_m"] = {f"{R:g}": int(np.sum(radii <= R)) for R in RADII}
+    out.update({key: aggregate(cols, key) for key in AGGREGATES if key not in out})
     if success_criterion is not None:
         out["success_criterion"] = success_criterion
     return out
@@ -151,8 +206,20 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
 # per-run rows and their CSV form
 # --------------------------------------------------------------------------------------
 
+def itae_z(result, i):
+    """ITAE of the relative height error of run i [m s^2] (``metrics.errors``: e_z against
+    the approach height during the RPC phase, against the deck during the descent); None
+    for a run without a log."""
+    if result.logs.shape[1] == 0 or result.n_logged[i] < 2:
+        return None
+    from shipland.experiments.metrics import errors, iae_itae
+
+    t, ep, _ = errors(result, i)
+    return iae_itae(t, ep[:, 2])[1]
+
+
 def result_rows(result, root_seed):
-    """Per-run rows (dicts with ``FIELDS``) of a ``SimResult``."""
+    """Per-run rows (dicts with ``FIELDS``) of a ``SimResult`` (``itae_z`` None unless logged)."""
     rows = []
     for i in range(result.n_runs):
         td = result.touchdown(i)
@@ -163,7 +230,8 @@ def result_rows(result, root_seed):
                "attempts": int(s[L.S_ATTEMPTS]), "wave_offs": int(s[L.S_WAVE_OFFS]),
                "hover_time_s": float(s[L.S_T_HOVER]),
                "peak_tilt_deg": float(np.degrees(s[L.S_PEAK_TILT])),
-               "peak_thrust_N": float(s[L.S_PEAK_TM]),
+               "peak_thrust_N": float(s[L.S_PEAK_TM]), "saturated_time_s": float(s[L.S_SAT_TIME]),
+               "itae_z": itae_z(result, i),
                "wait_s": result.wait_time(i)}  # held for a landing window (mission.timing)
         if td is None:
             row.update({f: None for f in TOUCHDOWN_FIELDS})
@@ -227,13 +295,16 @@ def read_landings(path):
 # one chunk (also the dask task)
 # --------------------------------------------------------------------------------------
 
-def run_chunk(toml_text, lo, hi, root_seed, threads=None):
-    """Simulate runs lo .. hi-1 of the scenario given as TOML text; returns their rows."""
+def run_chunk(toml_text, lo, hi, root_seed, threads=None, log=False):
+    """Simulate runs lo .. hi-1 of the scenario given as TOML text; returns their rows.
+
+    log : record the time series (only to compute the ``itae_z`` column; a few % slower).
+    """
     from shipland.config.scenario import from_dict
     from shipland.sim.simulate import simulate
 
     sc = from_dict(tomllib.loads(toml_text))
-    res = simulate(sc, runs=range(lo, hi), root_seed=root_seed, log=False, threads=threads)
+    res = simulate(sc, runs=range(lo, hi), root_seed=root_seed, log=log, threads=threads)
     return result_rows(res, root_seed)
 
 
