@@ -10,6 +10,11 @@ Keys:
   interleaved with ``single_run_s``; ``spectral_over_paper`` is their ratio (target <= 1.5);
 * ``realtime_factor``: simulated seconds per wall second of one run;
 * ``mc_runs_per_s``: Monte-Carlo throughput of 20 s runs on all cores (no time-series log);
+* ``mc_landing_d2_runs_per_s``: the same for the full robust mission ``mc-landing-d2``
+  (D2 turbulence, model errors, 20 ms actuator lag, tracking descent with wave-off; each
+  run ends at touchdown, wave-off or 45 s);
+* ``gym_steps_per_s``: ``shipland.envs.ShipLandingEnv("rpc")`` stepped at the controller's
+  rate with a constant hover-trim rotor action (Gymnasium installed; else null);
 * ``numpy_reference_s_per_sim_s``: the *same* step run as plain Python/numpy in this
   process (``simulate(..., backend="python")``: every compiled callee rebound to its
   Python source), in wall seconds per simulated second; ``speedup_vs_numpy`` is the ratio;
@@ -62,6 +67,28 @@ def child(code, env_extra):
     return [float(v) for v in out.stdout.split()]
 
 
+def gym_steps_per_s(n_steps):
+    """Env steps per second of ShipLandingEnv("rpc") (rotor actions at the hover trim);
+    None without Gymnasium."""
+    try:
+        from shipland.envs import ShipLandingEnv
+    except ImportError:
+        return None
+    import numpy as np
+
+    env = ShipLandingEnv("rpc", action="rotor")
+    env.reset(options={"run": 0})
+    trim = np.array([env.nominal.m * env.nominal.g, 0.0, 0.0, 0.0])
+    env.step(trim)  # compile
+    done, k, t = False, 0, time.perf_counter()
+    while k < n_steps:
+        _, _, term, trunc, _ = env.step(trim)
+        k += 1
+        if term or trunc:
+            env.reset(options={"run": 0})
+    return k / (time.perf_counter() - t)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--runs", type=int, default=200, help="Monte-Carlo runs for mc_runs_per_s")
@@ -101,6 +128,14 @@ def main():
     simulate(sc, n_runs=n, log=False)
     mc = n / (time.perf_counter() - t)
 
+    sc_d2 = load_scenario("mc-landing-d2")
+    n_d2 = 20 if args.quick else args.runs
+    simulate(sc_d2, n_runs=2, log=False)  # compile / load the cache
+    t = time.perf_counter()
+    simulate(sc_d2, n_runs=n_d2, log=False)
+    mc_d2 = n_d2 / (time.perf_counter() - t)
+    gym = gym_steps_per_s(2000 if args.quick else 20000)
+
     ref_duration = 0.05 if args.quick else 0.2
     ref_sc = load_scenario(SCENARIO, [f"sim.duration={ref_duration}"])
     t = time.perf_counter()
@@ -122,6 +157,8 @@ def main():
         "realtime_factor": sc.sim.duration / single,
         "mc_runs_per_s": mc,
         "mc_runs": n,
+        "mc_landing_d2_runs_per_s": mc_d2,
+        "gym_steps_per_s": gym,
         "numpy_reference_s_per_sim_s": numpy_per_sim_s,
         "speedup_vs_numpy": numpy_per_sim_s * sc.sim.duration / single,
         "compile_s": run_c - run_w,

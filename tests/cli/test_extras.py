@@ -22,7 +22,9 @@ def test_pyproject_extras_match_the_table():
     names = {e for e in opt if e not in ("all", "test")}
     assert names == set(extras.EXTRAS), "every extra is in shipland.config.extras.EXTRAS"
     everything = set(opt["all"])
-    for e in names:
+    # hydro (Capytaine) only regenerates the shipped RAO file; it is heavy, pins its own
+    # pandas, and nothing the simulator or the tests run needs it (its test skips)
+    for e in names - {"hydro"}:
         assert set(opt[e]) <= everything, f"[all] lacks what [{e}] installs"
         assert set(opt[e]) <= set(opt["test"]), f"[test] lacks what [{e}] installs"
 

@@ -238,6 +238,7 @@ def test_best_toml_is_the_tuned_scenario(study, sc, tmp_path):
     got = to_dict(best)
     assert got.pop("name") == "mc-d1-tuned"
     got.pop("description"), expect.pop("name"), expect.pop("description")
+    expect["expect_failure"] = ""  # the base's expected-failure note is not inherited
     assert got == expect  # base + --set overrides + tuned values, nothing else
     text = (out / "best.toml").read_text()
     assert 'base = "mc-d1"' in text and "[sim]\nduration = 2.0" in text

@@ -125,7 +125,8 @@ def test_without_optuna_the_extra_is_named(capsys, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "optuna", None)  # import optuna -> ImportError
     code, _, err = cli(capsys, *BASE, *SPACE, "--out", str(tmp_path / "o"))
     assert code == 2
-    assert err.strip() == "error: tune needs Optuna: pip install 'shipland[tune]'"
+    assert err.strip() == ("error: tune needs optuna for gain tuning (shipland tune): "
+                           "pip install 'shipland[tune]' (or 'shipland[all]')")
     assert not (tmp_path / "o").exists()
 
 

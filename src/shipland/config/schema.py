@@ -421,6 +421,9 @@ def annotated_toml(obj, prefix=""):
             subs.append((f, v))
             continue
         meta = f.metadata
+        if v is None:  # an unset optional number: a comment, so the text reads back unset
+            lines.append(f"# {f.name} = (unset)  # {_comment(meta)}")
+            continue
         if meta.get("never") is not None and v == meta["never"]:
             text = '"never"'
         else:

@@ -68,6 +68,7 @@ _CHANNELS = (
     (r"peak_tau_(x|y|z)", "N m", "peak |tau_gamma| about {a}"),
     (r"saturated_time", "s", "time the inputs spent at a limit"),
     (r"attempts", "1", "descents started"),
+    (r"wait_time", "s", "time held in the hover for a landing window (mission.timing)"),
     (r"wave_offs", "1", "descents aborted (wave-offs)"),
     (r"t_hover", "s", "time the hover criterion was first met"),
     (r"peak_tilt", "rad", "peak |roll| or |pitch| of the helicopter"),
