@@ -573,6 +573,21 @@ keys = st.one_of(st.sampled_from(KEYS), st.from_regex(r"[a-z_]{1,12}(\.[a-z_0-9]
                                                       fullmatch=True))
 
 
+def _validate_then_run(f, d, capsys):
+    """``validate`` keeps its promise (exit 0 or 2, bounded lines); a refused file writes
+    nothing under ``run`` either."""
+    with deadline():
+        code = main(["validate", str(f)])
+    out, err = capsys.readouterr()
+    _promise(code, out, err)
+    if code == 2:
+        before = snapshot(d)
+        with deadline():
+            assert main(["run", str(f), "--out", str(d / "out")]) == 2
+        capsys.readouterr()
+        assert snapshot(d) == before
+
+
 @PROPERTY
 @given(pairs=st.lists(st.tuples(keys, values), min_size=1, max_size=4))
 def test_any_toml_value_at_any_key(pairs, tmp_path_factory, capsys):
@@ -595,16 +610,7 @@ def test_any_toml_value_at_any_key(pairs, tmp_path_factory, capsys):
             tables.setdefault(sec, []).append(f"{key} = {toml_literal(v)}")
     text = 'base = "rpc"\n' + body + "".join(f"[{s}]\n" + "\n".join(ls) + "\n" for s, ls in tables.items())
     f = _write(d / "p.toml", text)
-    with deadline():
-        code = main(["validate", str(f)])
-    out, err = capsys.readouterr()
-    _promise(code, out, err)
-    if code == 2:
-        before = snapshot(d)
-        with deadline():
-            assert main(["run", str(f), "--out", str(d / "out")]) == 2
-        capsys.readouterr()
-        assert snapshot(d) == before
+    _validate_then_run(f, d, capsys)
 
 
 @PROPERTY
@@ -619,13 +625,4 @@ def test_any_bytes_as_a_scenario_file(data, tmp_path_factory, capsys):
     writes nothing under ``run`` either."""
     d = tmp_path_factory.mktemp("bytes")
     f = _write(d / "x.toml", data)
-    with deadline():
-        code = main(["validate", str(f)])
-    out, err = capsys.readouterr()
-    _promise(code, out, err)
-    if code == 2:
-        before = snapshot(d)
-        with deadline():
-            assert main(["run", str(f), "--out", str(d / "out")]) == 2
-        capsys.readouterr()
-        assert snapshot(d) == before
+    _validate_then_run(f, d, capsys)

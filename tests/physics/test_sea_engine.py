@@ -27,6 +27,7 @@ from shipland.sim.realize import realize, ship_motion
 from shipland.sim.records import pack_truth
 from shipland.sim.engine import disturbance3, rk4_plant
 from shipland.sim.simulate import simulate
+from test_relative import Rt as _rt  # the independent numpy R_t (docs/frames.md)
 
 LONG = ['mission.mode="approach"', "sim.duration=600", "sim.log_rate_hz=10",
         "ship.spectral.components=256", "dispersion.initial_position_std=0",
@@ -161,14 +162,6 @@ def test_hs_of_the_realised_sea(ship_record):
     Hs = sc.ship.spectral.hs_tp()[0]
     assert 4.0 * np.std(eta) == pytest.approx(Hs, rel=0.05)
     assert motion.waves.variance == pytest.approx(Hs ** 2 / 16, rel=0.03)
-
-
-def _rt(eta):
-    f, t, s = eta
-    Rx = np.array([[1, 0, 0], [0, np.cos(f), -np.sin(f)], [0, np.sin(f), np.cos(f)]])
-    Ry = np.array([[np.cos(t), 0, np.sin(t)], [0, 1, 0], [-np.sin(t), 0, np.cos(t)]])
-    Rz = np.array([[np.cos(s), -np.sin(s), 0], [np.sin(s), np.cos(s), 0], [0, 0, 1]])
-    return Rz @ Ry @ Rx
 
 
 @pytest.fixture(scope="module")
