@@ -55,9 +55,9 @@ def cell_stats(rows, sc):
     lo, hi = wilson_interval(k, n)
     td = [r for r in rows if r["status"] == "touchdown"]
     vz = np.array([abs(r["vz"]) for r in td])
-    inc = np.degrees(deck_inclination(np.array([r["deck_roll"] for r in td]),
-                                      np.array([r["deck_pitch"] for r in td])))
-    hr = np.array([abs(r["deck_heave_rate"]) for r in td])
+    inc = np.degrees(deck_inclination(np.array([r["deck_phi"] for r in td]),
+                                      np.array([r["deck_theta"] for r in td])))
+    hr = np.array([abs(r["deck_vz"]) for r in td])
     wait = np.array([r["wait_s"] for r in rows])
     timeout = sc.mission.quiescent_timeout_s
     return {"n_runs": n, "successes": k, "success_rate": k / n if n else None,
@@ -124,10 +124,10 @@ def run(n_runs, out_dir, sea_states=SEA_STATES, root_seed=0, sets=(), chunk=32, 
             "sink_rate": _paired(rows_of[ss, "ready"], rows_of[ss, "quiescent"],
                                  lambda r: abs(r["vz"]), rng),
             "deck_inclination": _paired(rows_of[ss, "ready"], rows_of[ss, "quiescent"],
-                                        lambda r: float(deck_inclination(r["deck_roll"],
-                                                                         r["deck_pitch"])), rng),
+                                        lambda r: float(deck_inclination(r["deck_phi"],
+                                                                         r["deck_theta"])), rng),
             "deck_heave_rate": _paired(rows_of[ss, "ready"], rows_of[ss, "quiescent"],
-                                       lambda r: abs(r["deck_heave_rate"]), rng)}
+                                       lambda r: abs(r["deck_vz"]), rng)}
     sc = scenario(sea_states[0], "quiescent", sets)
     mi = sc.mission
     settings = {"n_runs": n_runs, "root_seed": root_seed, "sea_states": list(sea_states),
