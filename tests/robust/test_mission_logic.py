@@ -81,3 +81,20 @@ def test_physical_limits_about_hover():
     m2 = disturbance_margins(load_scenario("mc-landing-d2"))["force_margin"]
     assert m1[0] > 1.5 and m2[0] < 1.0  # D2's 3-sigma gust exceeds the guarded thrust tilt
     assert min(disturbance_margins(load_scenario("mc-d2"))["torque_margin"]) < 0.3
+
+
+def test_quiescent_hold_that_times_out_with_wave_off_gives_the_landing_up():
+    """No window can meet 0.001 deg of roll: the hold runs into quiescent_timeout_s, and with
+    the action "wave-off" the helicopter keeps hovering and the run ends waved_off, with the
+    wait equal to the timeout; with "land" it descends at the timeout and touches down."""
+    base = ['mission.timing="quiescent"', "mission.quiescent_max_roll_deg=0.001",
+            "mission.quiescent_timeout_s=10", "sim.duration=140"]
+    r = simulate(load_scenario("mc-sea-ss5", base + ['mission.quiescent_timeout_action="wave-off"']),
+                 runs=[0], root_seed=4)
+    assert r.status() == "waved_off" and r.touchdown() is None and not r.crashed()
+    assert r.wait_time() == pytest.approx(10.0, abs=0.01)
+    assert set(np.unique(r.series("phase"))) == {0.0}  # it never descended
+    r = simulate(load_scenario("mc-sea-ss5", base), runs=[0], root_seed=4)
+    t_switch = r.scenario.mission.t_switch
+    assert r.status() == "touchdown" and r.wait_time() == pytest.approx(10.0, abs=0.01)
+    assert t_switch + 10.0 < r.touchdown()["time_s"] < t_switch + 13.0

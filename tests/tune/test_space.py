@@ -146,6 +146,8 @@ def test_metrics_agree_with_summarize(logged_rows):
     assert m["itae_z"] == s["itae_z_mean"] and m["peak_thrust"] == s["peak_thrust_max_N"]
     assert m["saturated_fraction"] == s["saturated_fraction_mean"]
     assert m["touchdown_rate"] == s["touchdowns"] / s["n_runs"]
+    assert m["crash_rate"] == s["crashed"] / s["n_runs"]
+    assert m["crash_rate"] == sum(bool(r["crashed"]) for r in rows) / len(rows)
     # by hand
     td = [r for r in rows if r["status"] == "touchdown"]
     assert 0 < len(td) < len(rows)  # both kinds of rows

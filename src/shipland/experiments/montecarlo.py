@@ -125,8 +125,8 @@ def wilson_interval(k, n, z=Z95):
 
 
 def run_columns(rows):
-    """The per-run rows as numpy columns (NaN where a row has no value): ``success`` and
-    ``touchdown`` (bool), ``radius``, ``touchdown_time_s``, ``sink_rate`` (|vz|), ``itae_z``,
+    """The per-run rows as numpy columns (NaN where a row has no value): ``success``,
+    ``crashed`` and ``touchdown`` (bool), ``radius``, ``touchdown_time_s``, ``sink_rate`` (|vz|), ``itae_z``,
     ``peak_thrust_N``, ``saturated_fraction`` (saturated time / run length). Statistics are
     taken on these (:func:`aggregate`), once for the whole set or per bootstrap resample."""
     def col(field):
@@ -137,6 +137,7 @@ def run_columns(rows):
     ok = np.isfinite(sat) & np.isfinite(t_end)
     frac[ok] = np.divide(sat[ok], t_end[ok], out=np.zeros(int(ok.sum())), where=t_end[ok] > 0)
     return {"success": np.array([bool(r["success"]) for r in rows], dtype=bool),
+            "crashed": np.array([bool(r.get("crashed")) for r in rows], dtype=bool),
             "touchdown": np.array([r["status"] == "touchdown" and r.get("radius") is not None
                                    and math.isfinite(r["radius"]) for r in rows], dtype=bool),
             "radius": col("radius"), "touchdown_time_s": col("touchdown_time_s"),
@@ -185,7 +186,7 @@ def summarize(rows, scenario_name="", seed=None, success_criterion=None):
     k = int(cols["success"].sum())
     radii = cols["radius"][cols["touchdown"]]
     lo, hi = wilson_interval(k, n)
-    crashed = sum(1 for r in rows if r["crashed"])
+    crashed = int(cols["crashed"].sum())
     out = {"scenario": scenario_name, "seed": seed, "n_runs": n, "counts": counts,
            "successes": k, "success_rate": k / n if n else None, "success_ci95": [lo, hi],
            "landed": k, "crashed": crashed, "safe": n - crashed,

@@ -114,6 +114,8 @@ METRICS = {
     "success_ci95_low": (_wilson(0), "", "lower end of the Wilson 95 % interval of the success rate"),
     "success_ci95_high": (_wilson(1), "", "upper end of the Wilson 95 % interval of the success rate"),
     "touchdown_rate": (_rate("touchdown"), "", "fraction of runs that touch down (any radius)"),
+    "crash_rate": (_rate("crashed"), "", "fraction of runs that crash: diverged, left the "
+                   "envelope, or touched down outside the success criterion (a wave-off is safe)"),
     "radius_mean": (_agg("radius_mean"), "m", "mean touchdown radius |(x, y)| (touchdowns)"),
     "radius_p95": (_agg("radius_p95"), "m", "95th percentile of the touchdown radius"),
     "radius_max": (_agg("radius_max"), "m", "largest touchdown radius"),
