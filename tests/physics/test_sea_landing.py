@@ -55,3 +55,23 @@ def test_deck_inclination_is_the_angle_of_the_deck_normal():
     assert a == pytest.approx(math.acos(math.cos(0.03) * math.cos(0.04)), rel=1e-12)
     assert a > max(0.03, 0.04) and a < 0.03 + 0.04
     assert np.all(sea_landing.deck_inclination(np.zeros(3), np.zeros(3)) == 0.0)
+
+
+@pytest.mark.parametrize("setting, key", [("ship.spectral.Hs=-1", "ship.spectral.Hs"),
+                                          ("ship.spectral.Tp=0", "ship.spectral.Tp"),
+                                          ("ship.spectral.components=7", "ship.spectral.components"),
+                                          ('ship.spectral.spectrum="pm2"', "ship.spectral.spectrum"),
+                                          ('ship.spectral.rao_file="missing.nc"', "ship.spectral.rao_file"),
+                                          ("CORRUPT", "ship.spectral.rao_file")])
+def test_bad_sea_input_is_exit_2_naming_the_key_and_writes_nothing(setting, key, tmp_path, capsys):
+    from shipland.cli import main
+
+    if setting == "CORRUPT":  # a file that is not netCDF
+        bad = tmp_path / "corrupt.nc"
+        bad.write_bytes(b"CDF\x01" + b"\x00" * 64)
+        setting = f'ship.spectral.rao_file="{bad}"'
+    before = sorted(p.name for p in tmp_path.iterdir())
+    code = main(["run", "mc-sea-ss5", "--set", setting, "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and err[0].startswith(f"error: {key}:"), err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
