@@ -323,6 +323,11 @@ def summary_table(summary):
         rows.append(("IAE [m s]", "  ".join(f"{k} {_fmt(v)}" for k, v in s["iae"].items())))
     rows.append(("peak thrust", _fmt(s["peak_thrust_N"], "N")))
     rows.append(("saturated", _fmt(s["saturated_time_s"], "s")))
+    if s.get("attempts", 0) > 1 or s.get("wave_offs", 0) > 0:
+        rows.append(("descents", f"{s['attempts']} started, {s['wave_offs']} waved off"))
+    if s.get("wait_time_s", 0.0) > 0.0:
+        rows.append(("window wait", f"waited {_fmt(s['wait_time_s'], 's')} in the hover "
+                                    f"(mission.timing = quiescent)"))
     td = s.get("touchdown")
     if td is None:
         rows.append(("touchdown", "none"))
@@ -331,6 +336,9 @@ def summary_table(summary):
                                   f"(x {_fmt(td['x'])}, y {_fmt(td['y'])}), sink {_fmt(td['vz'], 'm/s')}, "
                                   f"attitude phi/theta/psi {_fmt(td['phi'])}/{_fmt(td['theta'])}/"
                                   f"{_fmt(td['psi'])} rad"))
+        if "deck_phi" in td:
+            rows.append(("deck", f"roll/pitch {_fmt(td['deck_phi'])}/{_fmt(td['deck_theta'])} rad, "
+                                 f"vertical velocity {_fmt(td['deck_vz'], 'm/s')}"))
         rows.append(("success", "yes" if s.get("success") else "no"))
     width = max(len(k) for k, _ in rows)
     text = "\n".join(f"{k:<{width}}  {v}" for k, v in rows)

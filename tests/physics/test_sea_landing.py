@@ -75,3 +75,19 @@ def test_bad_sea_input_is_exit_2_naming_the_key_and_writes_nothing(setting, key,
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and err[0].startswith(f"error: {key}:"), err
     assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_run_table_reports_the_wait_and_the_deck_at_touchdown(tmp_path, capsys):
+    from shipland.cli import main
+
+    code = main(["run", "mc-sea-ss5", "--set", 'mission.timing="quiescent"', "--out",
+                 str(tmp_path / "r")])
+    out = capsys.readouterr().out
+    assert code == 0
+    wait = [ln for ln in out.splitlines() if ln.startswith("window wait")]
+    deck = [ln for ln in out.splitlines() if ln.split()[:1] == ["deck"]]
+    assert len(wait) == 1 and "waited" in wait[0] and len(deck) == 1 and "roll/pitch" in deck[0]
+    import json
+
+    s = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert s["wait_time_s"] > 0 and f"waited {s['wait_time_s']:.4g} s" in wait[0]
