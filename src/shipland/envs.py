@@ -13,7 +13,6 @@ the same period, the trajectory is the one ``simulate`` computes, to rounding
 (tests/control/test_gym_env.py checks 1e-12).
 """
 
-import math
 
 import numba
 import numpy as np
@@ -30,10 +29,10 @@ from shipland.control.cascade import apply_limits
 from shipland.core import layout as L
 from shipland.core.jit import KERNEL
 from shipland.models.helicopter import allocate, tau_gamma_of
-from shipland.sim.engine import N_WORK, advance, sample, touched_down
+from shipland.sim.engine import N_WORK, advance, record_touchdown, sample, touched_down
 from shipland.sim.realize import realize
 from shipland.sim.records import pack_nominal
-from shipland.sim.result import touchdown_safe
+from shipland.sim.result import touchdown_record, touchdown_safe
 
 ENV_ID = "ShipLanding-v0"
 ACTIONS = ("wrench", "normalized", "rotor")
@@ -255,6 +254,7 @@ class ShipLandingEnv(gymnasium.Env):
         rel = self._rel
         if status == L.STATUS_RUNNING and touched_down(self.state, pt, rel):  # the engine's
             status = L.STATUS_TOUCHDOWN                                      # next check
+            record_touchdown(self._summary, self.t, self.state, rel)
         elif status != L.STATUS_TOUCHDOWN:
             touched_down(self.state, pt, rel)  # rel of the current state
         else:
@@ -266,14 +266,8 @@ class ShipLandingEnv(gymnasium.Env):
         terminated = truncated = False
         touchdown = None
         if status == L.STATUS_TOUCHDOWN:
-            m = self.scenario.mission
-            x, y = float(rel[0]), float(rel[1])
-            xs = self.state
-            touchdown = {"time_s": self.t, "x": x, "y": y, "radius": math.hypot(x, y),
-                         "vz": float(rel[5]), "phi": float(rel[6]), "theta": float(rel[7]),
-                         "psi": float(rel[8]), "deck_phi": float(xs[15]),
-                         "deck_theta": float(xs[16]), "deck_vz": float(xs[5] - rel[5])}
-            touchdown["success"] = touchdown_safe(touchdown, m)
+            touchdown = touchdown_record(self._summary)  # as the engine recorded it
+            touchdown["success"] = touchdown_safe(touchdown, self.scenario.mission)
             if touchdown["success"]:
                 reward += self.success_bonus
             terminated = True

@@ -72,10 +72,10 @@ C_Q_STATE = 80       # Q_IDLE, Q_HOLD (switch condition met, waiting), Q_DONE, Q
 C_Q_T0 = 81          # time the hold began [s]
 C_Q_COUNT = 82       # controller samples seen (decimation to the predictor rate)
 C_Q_FRESH = 83       # 1 after a predictor sample whose window was evaluated
-C_Q_OK = 84          # 1 if that window was within the limits
-C_Q_WIN = 85         # that window (4): max |roll|, max |pitch|, rms and max heave rate
-C_Q_T_GO = 89        # time the descent was released [s]
+C_Q_OK = 84          # 1 if that window was within the limits (the window itself: the
+                     # predictor's last 4 floats, ``predictor_layout``)
 Q_IDLE, Q_HOLD, Q_DONE, Q_ABANDONED = 0.0, 1.0, 2.0, 3.0
+assert N_C_BUILTIN <= C_Q_STATE  # the mission's slots end before the timing's
 
 GROUP_POSITION, GROUP_ATTITUDE, GROUP_ALTITUDE, GROUP_REL_ATTITUDE, GROUP_TRACK = 0, 1, 2, 3, 4
 
@@ -443,7 +443,7 @@ def deck_sample(c, y, p):
     (``control.deck_predictor``, AR/RLS) the measured landing-spot heave velocity
     [R_t2 (V_2 + Omega_2 x r)]_z, deck roll phi_2 and pitch theta_2 (ship states of y only),
     forecast ``q_n_window`` samples and evaluate the landing window over them
-    (C_Q_FRESH, C_Q_OK, C_Q_WIN). Nothing is declared before ``pred_warmup`` samples."""
+    (C_Q_FRESH, C_Q_OK; the window stays in the predictor's block). Nothing is declared before ``pred_warmup`` samples."""
     order, off, S, nb = p.pred_order, p.pred_offset, p.pred_stride, p.pred_buf
     st = c[off:off + 3 * S].reshape((3, S))
     if c[C_Q_COUNT] == 0.0:
@@ -466,8 +466,6 @@ def deck_sample(c, y, p):
     ok = ok and dp.quiescent(win, p.q_max_roll, p.q_max_pitch, p.q_max_heave_rate)
     c[C_Q_FRESH] = 1.0
     c[C_Q_OK] = 1.0 if ok else 0.0
-    for i in range(4):
-        c[C_Q_WIN + i] = win[i]
 
 
 @numba.njit(**STEP)
@@ -502,7 +500,6 @@ def hold_for_window(t, c, p, out, ready):
             return False
     if go:
         c[C_Q_STATE] = Q_DONE
-        c[C_Q_T_GO] = t
     out.holding = not go
     return go
 

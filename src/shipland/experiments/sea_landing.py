@@ -25,7 +25,7 @@ import numpy as np
 
 from shipland.config.scenario import lever_arm, load_scenario
 from shipland.control import deck_predictor as dp
-from shipland.experiments.montecarlo import read_landings, run_montecarlo, wilson_interval
+from shipland.experiments.montecarlo import read_landings, run_montecarlo, summarize
 
 SEA_STATES = (4, 5, 6)
 TIMINGS = ("ready", "quiescent")
@@ -49,28 +49,26 @@ def _p95(x):
 
 
 def cell_stats(rows, sc):
-    """Statistics of one cell's per-run rows (``montecarlo.result_rows``)."""
-    n = len(rows)
-    k = sum(1 for r in rows if r["success"])
-    lo, hi = wilson_interval(k, n)
+    """Statistics of one cell's per-run rows (``montecarlo.result_rows``): the Monte-Carlo
+    summary's (``montecarlo.summarize``) plus the deck at touchdown and the wait."""
+    s = summarize(rows)
     td = [r for r in rows if r["status"] == "touchdown"]
     vz = np.array([abs(r["vz"]) for r in td])
     inc = np.degrees(deck_inclination(np.array([r["deck_phi"] for r in td]),
                                       np.array([r["deck_theta"] for r in td])))
     hr = np.array([abs(r["deck_vz"]) for r in td])
     wait = np.array([r["wait_s"] for r in rows])
+    n = len(rows)
     timeout = sc.mission.quiescent_timeout_s
-    return {"n_runs": n, "successes": k, "success_rate": k / n if n else None,
-            "success_ci95": [lo, hi], "touchdowns": len(td),
-            "statuses": {s: sum(1 for r in rows if r["status"] == s)
-                         for s in sorted({r["status"] for r in rows})},
-            "sink_rate_p95": _p95(vz), "sink_rate_mean": float(vz.mean()) if vz.size else None,
-            "deck_inclination_p95_deg": _p95(inc),
-            "deck_heave_rate_p95": _p95(hr),
-            "radius_p95": _p95([r["radius"] for r in td]),
-            "wait_mean_s": float(wait.mean()) if n else None, "wait_p95_s": _p95(wait),
-            "wait_max_s": float(wait.max()) if n else None,
-            "timeouts": int(np.sum(wait >= timeout - 1e-6))}
+    out = {k: s[k] for k in ("n_runs", "successes", "success_rate", "success_ci95", "touchdowns",
+                             "sink_rate_p95", "radius_p95")}
+    out.update({"statuses": {k: v for k, v in sorted(s["counts"].items()) if v},
+                "sink_rate_mean": float(vz.mean()) if vz.size else None,
+                "deck_inclination_p95_deg": _p95(inc), "deck_heave_rate_p95": _p95(hr),
+                "wait_mean_s": float(wait.mean()) if n else None, "wait_p95_s": _p95(wait),
+                "wait_max_s": float(wait.max()) if n else None,
+                "timeouts": int(np.sum(wait >= timeout - 1e-6))})
+    return out
 
 
 def _paired(ready, quiet, key, rng):

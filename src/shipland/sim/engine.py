@@ -304,6 +304,22 @@ def touched_down(x, pt, rel):
     return rel[2] <= pt.z_td
 
 
+@numba.njit(**INLINE)
+def record_touchdown(summary, t, x, rel):
+    """The touchdown slots of the run summary at time t: the relative state ``rel`` of x to
+    the landing spot, the deck's roll and pitch and the spot's vertical velocity
+    (inertial). Read back by ``sim.result.touchdown_record``."""
+    summary[S_TD_T] = t
+    summary[S_TD_X] = rel[0]
+    summary[S_TD_Y] = rel[1]
+    summary[S_TD_VZ] = rel[5]
+    for i in range(3):
+        summary[S_TD_PHI + i] = rel[6 + i]
+    summary[S_TD_DECK_PHI] = x[15]      # deck roll and pitch
+    summary[S_TD_DECK_THETA] = x[16]
+    summary[S_TD_DECK_VZ] = x[5] - rel[5]  # the spot's vertical velocity (inertial)
+
+
 @numba.njit(**STEP)
 def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, sea, log_every, log, n_log, summary, work):
     """Steps k0 .. k0+n-1 of a run with the rotor inputs ``u`` held (ZOH): the one plant
@@ -351,15 +367,7 @@ def advance(k0, n, t0, h, n_steps, x, u, out, pt, turb, sea, log_every, log, n_l
             if ev != STATUS_RUNNING:
                 return ev, info, k, n_log, t
         if out.touchdown_armed and touched_down(x, pt, rel):
-            summary[S_TD_T] = t
-            summary[S_TD_X] = rel[0]
-            summary[S_TD_Y] = rel[1]
-            summary[S_TD_VZ] = rel[5]
-            for i in range(3):
-                summary[S_TD_PHI + i] = rel[6 + i]
-            summary[S_TD_DECK_PHI] = x[15]      # deck roll and pitch
-            summary[S_TD_DECK_THETA] = x[16]
-            summary[S_TD_DECK_VZ] = x[5] - rel[5]  # the spot's vertical velocity (inertial)
+            record_touchdown(summary, t, x, rel)
             return STATUS_TOUCHDOWN, -1, k, n_log, t
         if k == n_steps:
             return STATUS_RUNNING, -1, k + 1, n_log, t

@@ -77,6 +77,18 @@ _CHANNELS = (
 )
 
 
+def touchdown_record(s):
+    """The touchdown dict of a run summary row ``s`` (its slots written by
+    ``sim.engine.record_touchdown``): time, relative x, y, radius, sink rate, relative
+    attitude, deck roll and pitch, the spot's vertical velocity."""
+    x, y = float(s[L.S_TD_X]), float(s[L.S_TD_Y])
+    return {"time_s": float(s[L.S_TD_T]), "x": x, "y": y, "radius": float(np.hypot(x, y)),
+            "vz": float(s[L.S_TD_VZ]), "phi": float(s[L.S_TD_PHI]),
+            "theta": float(s[L.S_TD_THETA]), "psi": float(s[L.S_TD_PSI]),
+            "deck_phi": float(s[L.S_TD_DECK_PHI]), "deck_theta": float(s[L.S_TD_DECK_THETA]),
+            "deck_vz": float(s[L.S_TD_DECK_VZ])}
+
+
 def package_version():
     """The installed shipland version (``"unknown"`` when run from a bare source tree)."""
     from importlib.metadata import PackageNotFoundError, version
@@ -167,14 +179,7 @@ class SimResult:
         (to the landing spot), and the deck's roll, pitch [rad] and the spot's vertical
         velocity [m/s] (``deck_phi``, ``deck_theta``, ``deck_vz``)."""
         s = self.summaries[i]
-        if s[L.S_STATUS] != L.STATUS_TOUCHDOWN:
-            return None
-        x, y = float(s[L.S_TD_X]), float(s[L.S_TD_Y])
-        return {"time_s": float(s[L.S_TD_T]), "x": x, "y": y, "radius": float(np.hypot(x, y)),
-                "vz": float(s[L.S_TD_VZ]), "phi": float(s[L.S_TD_PHI]),
-                "theta": float(s[L.S_TD_THETA]), "psi": float(s[L.S_TD_PSI]),
-                "deck_phi": float(s[L.S_TD_DECK_PHI]), "deck_theta": float(s[L.S_TD_DECK_THETA]),
-                "deck_vz": float(s[L.S_TD_DECK_VZ])}
+        return touchdown_record(s) if s[L.S_STATUS] == L.STATUS_TOUCHDOWN else None
 
     def wait_time(self, i=0):
         """Time run i's controller held for a landing window [s] (``out.holding``; 0 with
