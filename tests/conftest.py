@@ -14,10 +14,16 @@ Tiers, by marker (pyproject.toml, README "Tests"):
 
 The built-in kernels are compiled once per run, before the first test (the session fixture
 below; in a child process, as every command does: ``shipland.sim.warm``), so no test pays
-for it and every test loads the same cached code.
+for it and every test loads the same cached code. The tests run the generic kernel
+(``SHIPLAND_SPECIALISE=0``: one compilation for all their scenarios);
+tests/numerics/test_specialise.py checks that every specialisation computes the same.
 """
 
+import os
+
 import pytest
+
+os.environ.setdefault("SHIPLAND_SPECIALISE", "0")
 
 
 @pytest.fixture(scope="session", autouse=True)

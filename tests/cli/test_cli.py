@@ -307,7 +307,7 @@ def test_compile_notice_is_shown_once(monkeypatch, capsys):
 
     calls = []
 
-    def fake(notify=None):
+    def fake(notify=None, switches=None):
         calls.append(1)
         if len(calls) == 1 and notify is not None:  # cold only the first time, as the real one
             notify()

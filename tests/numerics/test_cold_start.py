@@ -39,7 +39,7 @@ def test_first_process_runs_the_cached_code(tmp_path):
     xr = pytest.importorskip("xarray")
     from shipland.core import layout as L
 
-    env = {k: v for k, v in os.environ.items() if k not in ("SHIPLAND_WARM_CHILD",)}
+    env = {k: v for k, v in os.environ.items() if k not in ("SHIPLAND_WARM_CHILD", "SHIPLAND_SPECIALISE")}
     env["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")  # cold
     cold = subprocess.run(CLI + ["--out", str(tmp_path / "cold")], env=env, capture_output=True, text=True, timeout=900)
     assert cold.returncode == 0, cold.stderr
@@ -54,4 +54,4 @@ def test_first_process_runs_the_cached_code(tmp_path):
         a = np.stack([ds[name].values[0] for name in L.LOG_NAMES[1:]], axis=1)
         np.testing.assert_allclose(ds["time"].values, b[:, 0], rtol=0, atol=1e-9)
     np.testing.assert_array_equal(a, b[:, 1:])
-    assert list((tmp_path / "cache").rglob(".shipland-kernels-compiled"))
+    assert list((tmp_path / "cache").rglob(".shipland-kernels-compiled-*"))

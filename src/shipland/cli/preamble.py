@@ -11,6 +11,7 @@ The order is the rule of docs/reliability.md, "every check before any work":
 5. say what Ctrl-C leaves behind.
 """
 
+import os
 import sys
 import threading
 import time
@@ -136,14 +137,25 @@ class _Spinner:
         self.t0 = None
 
 
-def warm_kernels():
+def warm_kernels(sc=None, every=False):
     """Before a command simulates: compile the kernels on a cold cache (a child process,
-    ``ensure_compiled``), with the notice and spinner shown once."""
-    from shipland.sim.warm import ensure_compiled
+    ``ensure_compiled``), with the notice and spinner shown once: the built-in kernel
+    specialised for the scenario ``sc`` (``core.switches``); without one (a command over
+    many scenarios) the generic kernel, which this process then runs for all of them
+    (``SHIPLAND_SPECIALISE=0``: one compilation instead of one per specialisation, the same
+    numbers); ``every``: every shipped scenario's and the generic one (``shipland warm``)."""
+    from shipland.sim.warm import GENERIC, ensure_compiled, scenario_switches, shipped_switches
 
+    if every:
+        switches = shipped_switches()
+    elif sc is None:
+        os.environ["SHIPLAND_SPECIALISE"] = "0"
+        switches = GENERIC
+    else:
+        switches = scenario_switches(sc)
     spinner = _Spinner()
     try:
-        ensure_compiled(notify=spinner.start)
+        ensure_compiled(notify=spinner.start, switches=switches)
     finally:
         spinner.stop()
 
@@ -228,7 +240,7 @@ def prepare(
     elif policy is not None:
         policy(sc, job.out_dir)
     if warm:
-        warm_kernels()
+        warm_kernels(sc)
     if kept:
         verb = "continue" if kept == "trials" else "resume"
         interrupt_hint(f"the finished {kept} in {job.out_dir} are kept; rerun the same command to {verb}")

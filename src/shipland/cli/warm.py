@@ -17,12 +17,12 @@ def warm(
     version; later commands start at once).
 
     The batch engine with the built-in controllers (what `shipland run` and every study
-    use), the spectral sea, the deck-motion predictor and its warm-up from the ship's
+    use: the generic kernel and each shipped scenario's specialisation), the spectral sea, the deck-motion predictor and its warm-up from the ship's
     record, and, with the `rl` extra, the Gymnasium environments' step. A fresh machine
     or CI job runs this once; a command run on a cold cache compiles what it needs itself.
     """
     t0 = time.monotonic()
-    warm_kernels()  # the batch engine, in a child process (sim.warm)
+    warm_kernels(every=True)  # the batch engine's specialisations, in a child process (sim.warm)
     from shipland.sim.compile_child import compile_studies
 
     compile_studies()

@@ -34,6 +34,7 @@ from shipland.control.observers import ftdo_scalar_step, ftdo_vector_step
 from shipland.control.thrust import apply_limits, clamp, thrust_attitude, thrust_guard  # noqa: F401 (API)
 from shipland.core.jit import FAST, INLINE
 from shipland.core.layout import LAW_FINITE_TIME, LAW_FIXED_TIME, Y_ACC, Y_REL
+from shipland.core.switches import COMPARATORS
 from shipland.core.vmath import cos3
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import ship_inertial_acceleration
@@ -146,7 +147,7 @@ def _no_terms():
 def law_terms3x2(group, e, v, group2, e2, v2, p):
     """The state-dependent terms of two loops' fixed-time laws, computed together so that
     their SIMD calls overlap (``ntsm_terms3x2``); placeholders for a comparator law."""
-    if p.law == LAW_FIXED_TIME:
+    if not COMPARATORS or p.law == LAW_FIXED_TIME:
         return ntsm_terms3x2(e, v, group_gains(group, p)[0], e2, v2, group_gains(group2, p)[0])
     return _no_terms(), _no_terms()
 
@@ -154,7 +155,7 @@ def law_terms3x2(group, e, v, group2, e2, v2, p):
 @numba.njit(**INLINE)
 def law_terms3(group, e, v, p):
     """The state-dependent terms of one loop's fixed-time law (see :func:`law_terms3x2`)."""
-    if p.law == LAW_FIXED_TIME:
+    if not COMPARATORS or p.law == LAW_FIXED_TIME:
         return ntsm_terms3(e, v, group_gains(group, p)[0])
     return _no_terms()
 
@@ -167,7 +168,7 @@ def law3(group, e, v, F, d_hat, k_hat, terms, p):
     channel. Pure: the caller stores s and k_hat (numba 0.68 can drop array stores made
     inside a function inlined into an inlined function).
     """
-    if p.law == LAW_FIXED_TIME:
+    if not COMPARATORS or p.law == LAW_FIXED_TIME:
         Pi, s = ntsm_input3(v, F, d_hat, terms, group_gains(group, p)[0])
         return Pi, s, k_hat
     r0 = comparator_law(group, e[0], v[0], F[0], d_hat[0], k_hat[0], p)

@@ -85,6 +85,7 @@ from shipland.control.quiescent import (
 )
 from shipland.control.pid import pid_step
 from shipland.core.jit import FAST, INLINE, STEP
+from shipland.core.switches import CASCADE, LQR, OPEN_LOOP, PID, QUIESCENT, RAC, WAVE_OFF
 from shipland.core.layout import (
     ABORT_ATTITUDE,
     ABORT_DECK,
@@ -139,11 +140,11 @@ def position_law(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w):
     chosen by ``p.law`` (the module docstring has the contract every law meets). The
     fixed-time cascade and its comparator sliding laws: ``cascade.rpc_step``; the baselines:
     ``pid.pid_step`` (law "pid") and ``lqr.lqr_step`` (law "lqr")."""
-    if p.law == LAW_PID:
+    if PID and p.law == LAW_PID:
         pid_step(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w)
-    elif p.law == LAW_LQR:
+    elif LQR and p.law == LAW_LQR:
         lqr_step(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w)
-    else:
+    elif CASCADE:
         rpc_step(t, c, y, p, out, r, r_dot, r_ddot, pos_group, psi_d, att_w)
 
 
@@ -172,7 +173,7 @@ def hold_for_window(t, c, p, out, ready):
     the limits, or until ``p.q_timeout`` (then land anyway, or give the landing up: the
     helicopter keeps hovering, the run ends waved_off). Returns whether the descent starts now; ``ready`` itself
     with timing "ready"."""
-    if p.timing != TIMING_QUIESCENT:
+    if not QUIESCENT or p.timing != TIMING_QUIESCENT:
         return ready
     state = c[C_Q_STATE]
     if state == Q_IDLE:
@@ -504,7 +505,11 @@ def lull_gate(t, c, y, p, out):
     if c[C_LULL] == 0.0:
         c[C_LULL] = 1.0
         c[C_LULL_T0] = t
-    if not p.gust_gate or touchdown_prediction(y, out, p, np.inf) == 0 or t - c[C_LULL_T0] >= p.gust_hold_timeout:
+    if (
+        not (WAVE_OFF and p.gust_gate)
+        or touchdown_prediction(y, out, p, np.inf) == 0
+        or t - c[C_LULL_T0] >= p.gust_hold_timeout
+    ):
         c[C_LULL] = 0.0
         out.holding = False
         return True
@@ -597,10 +602,10 @@ def builtin_control(t, c, y, p, user, out):
     the laws compensate is that of the landing spot (lever arm ``r_spot``; 0 for the
     paper's ship).
     """
-    if p.law == LAW_OPEN_LOOP:
+    if OPEN_LOOP and p.law == LAW_OPEN_LOOP:
         open_loop_step(t, c, y, p, out)
         return
-    if p.timing == TIMING_QUIESCENT:
+    if QUIESCENT and p.timing == TIMING_QUIESCENT:
         deck_sample(c, y, p)  # the deck-motion predictor, every sample from the first on
     if c[C_INIT] == 0.0:
         out.phase = PHASE_APPROACH
@@ -613,9 +618,9 @@ def builtin_control(t, c, y, p, user, out):
             start_descent(t, c, y, p, out)
     elif out.phase == PHASE_APPROACH and p.mission != MISSION_APPROACH and c[C_GAVE_UP] == 0.0:
         switch_to_descent(t, c, y, p, out)
-    elif out.phase == PHASE_DESCENT and p.wave_off:
+    elif WAVE_OFF and out.phase == PHASE_DESCENT and p.wave_off:
         descent_monitor(t, c, y, p, out)
-    elif out.phase == PHASE_WAVE_OFF and c[C_ZREF] >= p.z_d:
+    elif WAVE_OFF and out.phase == PHASE_WAVE_OFF and c[C_ZREF] >= p.z_d:
         out.phase = PHASE_APPROACH  # back at the hover height: hover, then retry
         c[C_T_APPROACH] = t
     if out.phase == PHASE_APPROACH:
@@ -626,13 +631,13 @@ def builtin_control(t, c, y, p, user, out):
         elif hover_reached(y, out, p, p.hover_relax):
             c[C_HOVER_SEEN] = 1.0
     out.touchdown_armed = p.mission != MISSION_APPROACH  # the approach-only mission never lands
-    if out.phase == PHASE_DESCENT and p.descent != DESCENT_TRACKING:
+    if RAC and out.phase == PHASE_DESCENT and p.descent != DESCENT_TRACKING:
         rac_step(t, c, y, p, out)
     else:
         if out.phase == PHASE_APPROACH:
             r, r_dot, r_ddot = approach_reference(c, p)
             psi_d, att_w, group = p.psi_1d, 0.0, np.int64(GROUP_POSITION)
-        elif out.phase == PHASE_WAVE_OFF:
+        elif WAVE_OFF and out.phase == PHASE_WAVE_OFF:
             r, r_dot, r_ddot = climb_reference(c, p)
             psi_d, att_w = wave_off_attitude(c, y, p)
             group = np.int64(GROUP_TRACK if p.descent == DESCENT_TRACKING else GROUP_POSITION)

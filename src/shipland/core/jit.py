@@ -10,11 +10,16 @@ is defined; ``import shipland`` alone does nothing of the kind.
   repeated elementary functions between them).
 * ``STEP``: a step kernel compiled without numba's runtime (NRT): it allocates nothing, so
   no call reference-counts its array arguments (docs/performance.md).
-* ``FAST``: ``STEP`` plus FMA contraction and shared reciprocals (``contract``, ``arcp``;
-  results change in the last bit, never by reassociation); ~7 % faster.
+* ``FAST``: the step kernels of the plant and the control laws: ``STEP``, without fastmath.
+  FMA contraction and shared reciprocals (``contract``, ``arcp``) made a run ~7 % faster,
+  but which multiply-adds fuse depends on what LLVM inlines, so a kernel specialised on a
+  scenario's switches (``core.switches``) computed other last bits than the generic one;
+  without them every specialisation is bit for bit the generic kernel
+  (docs/performance.md, "Issue 21, fourth round").
 
 ``specialise`` binds one source to its compiled callees (RK4 to a right-hand side, the run
-loop to a controller); ``python_reference`` gives a kernel's pure-Python twin.
+loop to a controller); ``specialise_tree`` compiles a kernel with its compile-time switches
+(``core.switches``) bound; ``python_reference`` gives a kernel's pure-Python twin.
 """
 
 import hashlib
@@ -31,7 +36,7 @@ from shipland.core.simd import SIMD
 KERNEL = dict(cache=True, nogil=True, error_model="numpy")
 INLINE = dict(KERNEL, inline="always")
 STEP = dict(KERNEL, _nrt=False)
-FAST = dict(STEP, fastmath={"arcp", "contract"})
+FAST = dict(STEP)
 
 #: packages whose source the compiled kernels are built from (the cache key)
 KERNEL_PACKAGES = ("core", "models", "disturbances", "control", "sim")
@@ -95,6 +100,61 @@ def specialise(pyfunc, **bind):
     g = dict(pyfunc.__globals__)
     g.update(bind)
     return types.FunctionType(pyfunc.__code__, g, pyfunc.__name__, pyfunc.__defaults__)
+
+
+def _names(code):
+    """Every global name the code (and the code nested in it) refers to."""
+    names, codes = set(), [code]
+    while codes:
+        c = codes.pop()
+        names.update(c.co_names)
+        codes += [k for k in c.co_consts if isinstance(k, types.CodeType)]
+    return names
+
+
+def specialise_tree(root, bind, suffix):
+    """A compiled copy of ``root`` with the global names of ``bind`` bound to its values
+    (the switches of ``core.switches``), and so, recursively, of every compiled function it
+    calls that reaches one of those names; functions that reach none are shared with the
+    generic kernel.
+
+    numba takes a global as a compile-time constant, so ``if SWITCH and p.flag:`` with the
+    switch bound to False is pruned before typing: what is switched off is not compiled.
+    Each copy is named ``<qualified name>__<suffix>``: its own entries in the on-disk cache.
+    Callees are found as global names, like :func:`python_reference`.
+    """
+    reach, copies = {}, {}
+
+    def reaches(d):
+        py = d.py_func
+        if py not in reach:
+            reach[py] = False  # a cycle reaches nothing through itself
+            g = py.__globals__
+            names = _names(py.__code__)
+            reach[py] = any(n in bind for n in names) or any(
+                reaches(g[n]) for n in names if isinstance(g.get(n), Dispatcher)
+            )
+        return reach[py]
+
+    def copy(d):
+        py = d.py_func
+        if py in copies:
+            return copies[py]
+        g = dict(py.__globals__)
+        names = _names(py.__code__)
+        g.update({n: v for n, v in bind.items() if n in names})
+        for n in names:
+            if isinstance(g.get(n), Dispatcher) and reaches(g[n]):
+                g[n] = copy(g[n])
+        new = types.FunctionType(py.__code__, g, py.__name__, py.__defaults__, py.__closure__)
+        new.__qualname__ = f"{py.__qualname__}__{suffix}"
+        opts = {k: v for k, v in d.targetoptions.items() if k != "nopython"}
+        if d._cache.__class__.__name__ != "NullCache":
+            opts["cache"] = True
+        copies[py] = numba.njit(**opts)(new)
+        return copies[py]
+
+    return copy(root) if reaches(root) else root
 
 
 def python_reference(func, memo=None):

@@ -2,16 +2,23 @@
 started by :func:`shipland.sim.warm.ensure_compiled`; ``sim.warm`` says why a child): short
 runs that compile the built-in kernels into the on-disk cache, then the marker."""
 
-from shipland.sim.warm import marker
+import sys
+
+from shipland.core.switches import GENERIC, key
+from shipland.sim.warm import marker, switches_of_key
 
 
-def compile_builtin():
-    """Compile the built-in batch kernel into the cache (what the child process runs)."""
+def compile_builtin(keys=None):
+    """Compile the built-in batch kernel, specialised as each of ``keys`` says
+    (``core.switches.key``), into the cache (what the child process runs), with a marker each."""
     from shipland.config.scenario import load_scenario
     from shipland.sim.simulate import simulate
 
-    simulate(load_scenario("landing", ["sim.duration=0.01"]), threads=1)
-    marker().write_text("the built-in kernels of this source version are in this cache\n")
+    sc = load_scenario("landing", ["sim.duration=0.01"])
+    for k in keys or (key(GENERIC),):
+        switches = switches_of_key(k)
+        simulate(sc, threads=1, specialise=switches)
+        marker(switches).write_text(f"the built-in kernel {k} of this source version is in this cache\n")
 
 
 def compile_studies():
@@ -28,4 +35,4 @@ def compile_studies():
 
 
 if __name__ == "__main__":
-    compile_builtin()
+    compile_builtin(sys.argv[1:])

@@ -16,6 +16,7 @@ from shipland.config.schema import to_dict
 from shipland.control.quiescent import builtin_state_size, deck_prewarm
 from shipland.core import layout as L
 from shipland.core.jit import python_reference
+from shipland.core.switches import GENERIC
 from shipland.sim.kernel.loop import Batch, Clock, batch_kernel
 from shipland.sim.realize import (  # noqa: F401 (run_seed: API)
     DRAW_NAMES,
@@ -33,7 +34,7 @@ from shipland.sim.records import (
     pack_user,
 )
 from shipland.sim.result import SimResult
-from shipland.sim.warm import ensure_compiled
+from shipland.sim.warm import ensure_compiled, scenario_switches
 
 _BLOCK = 2  # runs a worker thread realises, then simulates, at a time
 
@@ -43,7 +44,16 @@ def default_threads():
 
 
 def simulate(
-    scenario, *, runs=None, n_runs=1, root_seed=None, controller=None, log=True, threads=None, backend="compiled"
+    scenario,
+    *,
+    runs=None,
+    n_runs=1,
+    root_seed=None,
+    controller=None,
+    log=True,
+    threads=None,
+    backend="compiled",
+    specialise=True,
 ):
     """Simulate runs of a scenario and return a :class:`SimResult`.
 
@@ -61,6 +71,9 @@ def simulate(
         1000x slower, always in one thread), for stepping through it with a debugger
         (``pdb``) and as the benchmark's numpy reference. Where the compiled kernel turns
         an overflow or log(0) into inf/NaN (a ``diverged`` run), Python's ``math`` raises.
+    specialise : True: the built-in kernel compiled with only the features the scenario
+        uses (``core.switches``; the same numbers, a shorter first compilation); False: the
+        generic kernel; or a tuple of switches (``core.switches.NAMES`` order).
     """
     if backend not in ("compiled", "python"):
         raise ValueError(f"backend must be 'compiled' or 'python', not {backend!r}")
@@ -104,8 +117,12 @@ def simulate(
     summaries = np.zeros((N, L.N_S))
     n_logged = np.zeros(N, dtype=np.int64)
 
-    ensure_compiled()
-    kernel = batch_kernel(controller)
+    if specialise is True:
+        switches = scenario_switches(sc)
+    else:
+        switches = GENERIC if specialise is False else tuple(bool(v) for v in specialise)
+    ensure_compiled(switches=switches if controller is None else GENERIC)
+    kernel = batch_kernel(controller, switches)
     if backend == "python":
         kernel = python_reference(kernel)
         outs = outs.view(np.recarray)  # out.u in pure Python too

@@ -20,32 +20,80 @@ from pathlib import Path
 
 import numba
 
+from shipland.core.switches import GENERIC, NAMES, key
+
 WARM_MARKER = ".shipland-kernels-compiled"
-_warm_checked = False
+_warm_checked = set()
 
 
-def marker():
-    """The file that says the built-in kernels of this source version are in the cache."""
-    return Path(numba.config.CACHE_DIR) / WARM_MARKER
+def marker(switches=GENERIC):
+    """The file that says the built-in kernel of this source version specialised with
+    ``switches`` (``core.switches``; default: the generic kernel) is in the cache."""
+    return Path(numba.config.CACHE_DIR) / f"{WARM_MARKER}-{key(switches)}"
 
 
-def ensure_compiled(notify=None):
-    """Make sure the built-in kernels run from the on-disk cache, in this process too.
+def switches_of_key(k):
+    """The switches of a specialisation's key (``core.switches.key``)."""
+    return tuple(bool(int(k, 16) >> i & 1) for i in range(len(NAMES)))
 
-    On a cold cache they are compiled in a child process first (module docstring).
-    ``notify()`` is called once before a compilation (the CLI shows a notice). Where the
-    cache cannot be written, the kernels compile in this process as usual.
+
+def scenario_switches(sc):
+    """The switches of a scenario's built-in kernel (``sim.kernel.loop.switches_of``); the
+    generic kernel's with ``SHIPLAND_SPECIALISE=0`` (one compilation for every scenario: the
+    test suite, a study over many configurations)."""
+    return GENERIC if os.environ.get("SHIPLAND_SPECIALISE", "1") == "0" else features_of(sc)
+
+
+def features_of(sc):
+    """The switches of the features the scenario's runs use (``sim.kernel.loop.switches_of``)."""
+    from shipland.sim.kernel.loop import switches_of
+    from shipland.sim.records import pack_nominal, pack_truth
+
+    return switches_of(pack_truth(sc), pack_nominal(sc), sc.sim.duration)
+
+
+def shipped_switches():
+    """The generic kernel's switches and every shipped scenario's (what ``shipland warm``
+    compiles), each once."""
+    from shipland.config.load import list_scenarios
+    from shipland.config.scenario import load_scenario
+
+    out = [GENERIC]
+    if os.environ.get("SHIPLAND_SPECIALISE", "1") == "0":
+        return out
+    for name in list_scenarios():
+        sw = features_of(load_scenario(name))
+        if sw not in out:
+            out.append(sw)
+    return out
+
+
+def ensure_compiled(notify=None, switches=GENERIC):
+    """Make sure the built-in kernel specialised with ``switches`` (or each of a list of
+    them) runs from the on-disk cache, in this process too.
+
+    On a cold cache they are compiled in a child process first (module docstring), one
+    marker per specialisation. ``notify()`` is called once before a compilation (the CLI
+    shows a notice). Where the cache cannot be written, the kernels compile in this process
+    as usual.
     """
-    global _warm_checked
-    if _warm_checked or os.environ.get("SHIPLAND_WARM_CHILD") or numba.config.DISABLE_JIT:
+    wanted = [switches] if isinstance(switches[0], bool) else list(switches)
+    if os.environ.get("SHIPLAND_WARM_CHILD") or numba.config.DISABLE_JIT:
         return
-    _warm_checked = True
-    if marker().exists():
+    keys = []
+    for sw in wanted:
+        k = key(sw)
+        if k in _warm_checked or k in keys:
+            continue
+        _warm_checked.add(k)
+        if not marker(sw).exists():
+            keys.append(k)
+    if not keys:
         return
     if notify is not None:
         notify()
     subprocess.run(
-        [sys.executable, "-m", "shipland.sim.compile_child"],
+        [sys.executable, "-m", "shipland.sim.compile_child", *keys],
         env=dict(os.environ, SHIPLAND_WARM_CHILD="1"),
         capture_output=True,
     )

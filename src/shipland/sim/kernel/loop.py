@@ -26,8 +26,10 @@ import numba
 import numpy as np
 
 from shipland.control.mission import builtin_control
-from shipland.core.jit import INLINE, KERNEL, STEP, specialise
+from shipland.core.jit import INLINE, KERNEL, STEP, specialise, specialise_tree
+from shipland.core.switches import ACTUATOR, GENERIC, NAMES, WAVE_OFF, key
 from shipland.core.layout import (
+    DESCENT_TRACKING,
     EVENT_DIVERGED,
     EVENT_END,
     EVENT_LEFT_ENVELOPE,
@@ -41,6 +43,12 @@ from shipland.core.layout import (
     L_U,
     L_W,
     L_X,
+    LAW_ASMC,
+    LAW_FINITE_TIME,
+    LAW_FIXED_TIME,
+    LAW_LQR,
+    LAW_OPEN_LOOP,
+    LAW_PID,
     MISSION_APPROACH,
     N_X,
     N_Y,
@@ -78,9 +86,11 @@ from shipland.core.layout import (
     STATUS_TIMEOUT,
     STATUS_TOUCHDOWN,
     STATUS_WAVED_OFF,
+    TIMING_QUIESCENT,
     X_ACT,
 )
 from shipland.models.helicopter import tau_gamma_of
+from shipland.models.ship import SHIP_MODELS
 from shipland.models.relative import relative_state
 from shipland.sim.kernel.integrator import rk4_plant
 from shipland.sim.kernel.plant import (
@@ -171,10 +181,11 @@ def log_diagnostics(row, out, u, pt):
         row[L_DIAG + 9 + i] = out.s[i]
 
 
-@numba.njit(**INLINE)
+@numba.njit(**STEP)
 def log_row(row, t, x, w, pt, out, run, work):
     """One log row at time t: phase, state, relative state, applied inputs, the disturbance,
-    the true lumped disturbances and the diagnostics."""
+    the true lumped disturbances and the diagnostics. Called, not inlined into the step loop
+    (compile time; a log row is rare)."""
     rel, ua, dtrue = work.rel, work.ua, work.dtrue
     relative_state(x, rel, 0, spot(pt))
     row[L_T] = t
@@ -211,7 +222,7 @@ def advance(clk, k0, n, inp, run, work):
     ua, h, t0 = work.ua, clk.h, clk.t0
     ns = n_state(pt)
     sea_ahead(t0 + (k0 + n) * h, pt, inp)  # the knot table over these steps' stage times
-    if pt.act_on and k0 == 0:  # the actuators start at rest at the first command (with the
+    if ACTUATOR and pt.act_on and k0 == 0:  # the actuators start at rest at the first command (with the
         for i in range(4):  # actuator model off, x[24:28] stay 0: the rotors see u)
             x[X_ACT + i] = min(max(u[i], pt.act_lo[i]), pt.act_hi[i]) if pt.act_sat else u[i]
     for k in range(k0, k0 + n):
@@ -229,7 +240,7 @@ def advance(clk, k0, n, inp, run, work):
                 return ev, info, k, t
         if out.touchdown_armed and touched_down(x, pt, work.rel):
             return EVENT_TOUCHDOWN, -1, k, t
-        if out.phase == PHASE_WAVE_OFF:  # forensics: the closest approach during a climb-out
+        if WAVE_OFF and out.phase == PHASE_WAVE_OFF:  # forensics: the closest approach during a climb-out
             if not out.touchdown_armed:
                 relative_state(x, work.rel, 0, spot(pt))
             if not work.rel[2] >= run.summary[S_WO_MIN_Z]:  # NaN until the first wave-off
@@ -383,16 +394,51 @@ run_batch = numba.njit(**KERNEL)(
     specialise(_run_batch, run_one=numba.njit(**STEP)(specialise(_run_one, control=builtin_control)))
 )
 _USER_KERNELS = {}
+_SPECIALISED = {}
 
 
-def batch_kernel(control=None):
+def batch_kernel(control=None, switches=GENERIC):
     """The compiled batch loop ``kernel(clk, pn, user, batch)`` for ``control`` (None: the
-    built-in controllers, cached on disk; see ``sim.warm`` for the first compilation)."""
+    built-in controllers, cached on disk; see ``sim.warm`` for the first compilation).
+
+    ``switches`` (``core.switches.NAMES`` order): the built-in kernel specialised with those
+    features compiled in only (``core.jit.specialise_tree``; :func:`switches_of` gives a
+    study's); a user's controller always gets the generic plant.
+    """
     if control is None:
-        return run_batch
+        switches = tuple(bool(v) for v in switches)
+        if switches == GENERIC:
+            return run_batch
+        if switches not in _SPECIALISED:
+            bind = dict(zip(NAMES, switches))
+            _SPECIALISED[switches] = specialise_tree(run_batch, bind, "s" + key(switches))
+        return _SPECIALISED[switches]
     if control not in _USER_KERNELS:
         # with numba's runtime: a user's controller may allocate (callees inherit the flag)
         jit = dict(nogil=True, error_model="numpy")
         one = numba.njit(**jit)(specialise(_run_one, control=control))
         _USER_KERNELS[control] = numba.njit(**jit)(specialise(_run_batch, run_one=one))
     return _USER_KERNELS[control]
+
+
+def switches_of(pt, pn, t_end):
+    """The switches (``core.switches.NAMES`` order) of a study whose runs share the truth
+    record's flags ``pt`` (the scenario's, before a run's draws: they draw no flag), the
+    nominal record ``pn`` and the end time ``t_end``: a feature is compiled in only where
+    some run of the study can use it."""
+    law, rac = int(pn["law"]), int(pn["mission"]) != MISSION_APPROACH and int(pn["descent"]) != DESCENT_TRACKING
+    cascade = law in (LAW_FIXED_TIME, LAW_FINITE_TIME, LAW_ASMC)
+    return (
+        bool(pt["act_on"]),
+        bool(pt["aero_on"]),
+        int(pt["ship_model"]) == SHIP_MODELS["spectral"],
+        bool(pt["fault_t0"] <= t_end),
+        int(pn["timing"]) == TIMING_QUIESCENT,
+        rac,
+        bool(pn["wave_off"] or pn["gust_gate"]) and int(pn["mission"]) != MISSION_APPROACH,
+        cascade,
+        law != LAW_FIXED_TIME and (cascade or rac),  # the RAC runs the comparators for other laws
+        law == LAW_OPEN_LOOP,
+        law == LAW_PID,
+        law == LAW_LQR,
+    )

@@ -20,7 +20,8 @@ skipped by one test each when absent.
 import numba
 import numpy as np
 
-from shipland.core.jit import INLINE, KERNEL, STEP
+from shipland.core.jit import FAST, INLINE, KERNEL, STEP
+from shipland.core.switches import ACTUATOR, AERO, FAULTS, SPECTRAL_SEA
 from shipland.core.layout import (
     EVENT_DIVERGED,
     EVENT_LEFT_ENVELOPE,
@@ -49,10 +50,10 @@ def n_state(p):
     """How many states of x (``layout.N_X``) the integrator advances: the helicopter and ship
     (``N_BODY``), plus the four actuator outputs only with the actuator model on (off,
     they stay 0 and the rotors see the commands)."""
-    return N_X if p.act_on else N_BODY
+    return N_X if ACTUATOR and p.act_on else N_BODY
 
 
-@numba.njit(**INLINE)
+@numba.njit(**FAST)
 def plant_rhs(t, x, u, w, p, out):
     """Truth plant: helicopter (Eq. 3), ship (Eqs. 5, 6) and actuators; x (28), u (7), w
     (``layout.N_EXO``).
@@ -63,13 +64,16 @@ def plant_rhs(t, x, u, w, p, out):
     time t (``layout.W_*``). The rotors see :func:`rotor_inputs` (the actuator outputs
     x[24:28] when the actuator model is on) scaled by the run's thrust efficiencies.
     out[24:28] is written only with the actuator model on (:func:`n_state`).
+
+    A called function, not inlined: the four RK4 stages call one copy of it (inlined into
+    each it was a third of the first compilation; bit for bit the same results).
     """
     ur = rotor_inputs(x, u, p)
-    if p.aero_on:  # wind.model = "aero": the rotors in moving air, the airframe's drag
+    if AERO and p.aero_on:  # wind.model = "aero": the rotors in moving air, the airframe's drag
         ur, w = aero_terms(x, ur, w, p)
     helicopter_rhs(t, x, ur, w, p, out)  # reads x[0:12], writes out[0:12]
     ship_rhs(t, x, p, out, 12, (w[6], w[7], w[8]))
-    if p.act_on:  # first-order lag of the (saturated) command, rate-limited
+    if ACTUATOR and p.act_on:  # first-order lag of the (saturated) command, rate-limited
         for i in range(4):
             c = min(max(u[i], p.act_lo[i]), p.act_hi[i]) if p.act_sat else u[i]
             out[X_ACT + i] = min(max((c - x[X_ACT + i]) / p.act_tau[i], -p.act_rate[i]), p.act_rate[i])
@@ -112,7 +116,7 @@ def air_sample(t, k, x, pt, inp):
     and the airwake ``inp.wake`` at the helicopter's position at the step's start, the whole
     rising as (1 - cos(pi t / T)) / 2 over the first T = ``wind.ramp_s`` seconds; zeros
     otherwise."""
-    if not pt.aero_on:
+    if not (AERO and pt.aero_on):
         return 0.0, 0.0, 0.0
     air = inp.air
     if air.shape[0] == 0:
@@ -130,7 +134,7 @@ def air_sample(t, k, x, pt, inp):
 def rotor_inputs(x, u, p):
     """What the rotors see: [T_m, T_t, a_s, b_s, Pi_1 (3)] with the actuator outputs in
     place of the commands (actuator model on) and the thrusts times the efficiencies."""
-    if p.act_on:
+    if ACTUATOR and p.act_on:
         return (p.eff_m * x[X_ACT], p.eff_t * x[X_ACT + 1], x[X_ACT + 2], x[X_ACT + 3], u[4], u[5], u[6])
     return p.eff_m * u[0], p.eff_t * u[1], u[2], u[3], u[4], u[5], u[6]
 
@@ -166,7 +170,7 @@ def sea_ahead(t, pt, inp):
     (``disturbances.sea.knot_block``) until it covers time t. A run that ends early never
     computes the rest of its duration's table; the numbers are those of the whole table."""
     coef, filled, sea = inp.sea_coef, inp.sea_n, inp.sea
-    if coef.shape[1] == 0:
+    if not SPECTRAL_SEA or coef.shape[1] == 0:
         return
     need = min(int(t / pt.knot_dt) + 3, sea.shape[0])  # hermite reads rows k and k + 1
     while filled[0] < need:
@@ -179,7 +183,7 @@ def wave_at(t, pt, sea):
     """The spectral ship's wave accelerations (zeta_ddot [m/s^2], phi_ddot, theta_ddot
     [rad/s^2]) at time t from the run's knot table ``sea`` (``disturbances.sea.hermite``);
     zeros for the paper's ship (an empty table)."""
-    if sea.shape[0] == 0:
+    if not SPECTRAL_SEA or sea.shape[0] == 0:
         return 0.0, 0.0, 0.0
     return hermite_inline(sea, pt.knot_dt, t)
 
@@ -221,7 +225,7 @@ def apply_faults(t, u, p):
     """Actuator faults (Remark 10) after fault_t0, held over the step like the inputs:
     multiplicative/additive on the thrust u[0] (in place) and on the torques (returned as
     the body torque added to d_tau, N m)."""
-    if t < p.fault_t0:
+    if not FAULTS or t < p.fault_t0:
         return 0.0, 0.0, 0.0
     shape = np.cos(p.fault_omega * (t - p.fault_t0)) if p.fault_omega > 0.0 else 1.0
     tau = tau_gamma_of(u, p)
@@ -240,7 +244,7 @@ def true_lumped_disturbances(x, u, w, p, out):
     (without the model errors of the CG offset, efficiencies and actuator lag)."""
     eta = (x[6], x[7], x[8])
     u = rotor_inputs(x, u, p)  # what the rotors see
-    if p.aero_on:  # and what the air adds
+    if AERO and p.aero_on:  # and what the air adds
         u, w = aero_terms(x, u, w, p)
     a = matvec(R_t(eta), f_Delta(u))
     tD = tau_Delta(u, p)
