@@ -80,19 +80,53 @@ def test_the_predicted_offset_is_the_drift_the_band_cannot_hold():
 
 def test_the_monitor_names_the_limit_it_predicts_broken():
     p = _nominal()
-    assert M.touchdown_prediction(_y(0.3, vz=-0.45), _out(), p, p.abort_horizon) == 0
+    assert M.touchdown_prediction(np.zeros(128), _y(0.3, vz=-0.45), _out(), p, p.abort_horizon) == 0
     cases = {
         L.ABORT_RADIUS: dict(y=_y(0.1, vz=-0.3, vxy=(2.5, 0.0))),
         L.ABORT_SINK: dict(y=_y(0.1, vz=-0.6)),
     }
     for bit, kw in cases.items():
-        assert M.touchdown_prediction(kw["y"], _out(), p, p.abort_horizon) == bit
+        assert M.touchdown_prediction(np.zeros(128), kw["y"], _out(), p, p.abort_horizon) == bit
     y = _y(0.1, vz=-0.3)
     y[7] = y[L.Y_REL + 7] = math.radians(20.0)  # pitched 20 deg relative to the deck, 0.2 s to go
-    assert M.touchdown_prediction(y, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
+    assert M.touchdown_prediction(np.zeros(128), y, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
     y = _y(0.1, vz=-0.3)
     y[15] = math.radians(12.0)  # the deck rolled beyond max_deck_inclination
-    assert M.touchdown_prediction(y, _out(), p, p.abort_horizon) & L.ABORT_DECK
+    assert M.touchdown_prediction(np.zeros(128), y, _out(), p, p.abort_horizon) & L.ABORT_DECK
+
+
+def test_the_attitude_lead_aborts_a_swing_the_loop_cannot_stop_before_touchdown():
+    """mission.abort_attitude_lead_s: in the last align_settle + lead of a time-band descent,
+    the tracking error carried forward at its rate, |e + e_dot min(t_go, lead)|, against
+    max_attitude - align_margin; off (0) it never fires, and a calm descent never trips it."""
+    p0 = _nominal(["mission.abort_attitude_lead_s=0"])
+    p = _nominal(["mission.abort_attitude_lead_s=0.08"])
+    c = np.zeros(128)
+    y = _y(0.03, vz=-0.3)  # inside the settle time
+    assert M.time_to_go(y, p) < p.trk_align_settle + p.abort_att_lead
+    limit = p.td_max_att - p.trk_align_margin
+    assert M.touchdown_prediction(c, y, _out(), p, p.abort_horizon) == 0  # calm: nothing
+    # pitching at 60 deg/s with a 2 deg error: 2 + 60 x min(t_go, 0.08) > 4 deg
+    y[7] = y[L.Y_REL + 7] = math.radians(2.0)
+    y[L.Y_REL + 10] = math.radians(60.0)
+    e_lead = math.radians(2.0) + math.radians(60.0) * min(M.time_to_go(y, p), p.abort_att_lead)
+    assert e_lead > limit and math.radians(2.0) < limit
+    assert M.touchdown_prediction(c, y, _out(), p, p.abort_horizon) == L.ABORT_ATTITUDE
+    assert M.touchdown_prediction(c, y, _out(), p0, p.abort_horizon) == 0  # the lead off
+    # the same error swinging back towards the reference: no abort
+    y[L.Y_REL + 10] = -math.radians(20.0)
+    assert M.touchdown_prediction(c, y, _out(), p, p.abort_horizon) == 0
+    # the reference moving with the helicopter (its last-sample rate in c) is no error rate
+    y[L.Y_REL + 10] = math.radians(60.0)
+    out = _out()
+    out.eta_1d[1] = math.radians(1.0)
+    c[M.C_ETA_D_PREV + 1] = out.eta_1d[1] - math.radians(60.0) * p.T_s
+    assert M.touchdown_prediction(c, y, out, p, p.abort_horizon) == 0
+    # high above the deck (t_go beyond settle + lead) the lead test is not armed
+    y_hi = _y(0.6, vz=-0.45)
+    y_hi[7], y_hi[L.Y_REL + 7], y_hi[L.Y_REL + 10] = math.radians(2.0), math.radians(2.0), math.radians(60.0)
+    assert M.time_to_go(y_hi, p) > p.trk_align_settle + p.abort_att_lead
+    assert not M.touchdown_prediction(np.zeros(128), y_hi, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
 
 
 def test_the_climb_out_is_started_only_if_it_stops_above_the_clearance():

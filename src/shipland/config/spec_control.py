@@ -442,6 +442,12 @@ class MissionSpec:
     abort_attitude_deg: float = spec(
         8.0, "deg", "wave-off: attitude tracking error (roll or pitch) above which the descent is aborted", **POS
     )
+    abort_attitude_lead_s: float = spec(
+        0.0,
+        "s",
+        "wave-off: 0 = off; > 0 = in the last align_settle_s + this of a time-band descent the descent is aborted when the attitude tracking error carried forward at its rate this far (or to touchdown) is beyond max_attitude_deg - align_margin_deg (an attitude swing the loop cannot stop before touchdown)",
+        **NONNEG,
+    )
     abort_horizon_s: float = spec(
         0.5,
         "s",

@@ -127,6 +127,7 @@ C_APP_Q = 53  # the approach reference (mission.approach_speed > 0): distance al
 C_APP_V = 54  # the line from the start to the hover point, its rate, the line's
 C_APP_D = 55  # length and unit direction (3)
 C_APP_DIR = 56
+C_ETA_D_PREV = 59  # the roll and pitch reference the law tracked one sample earlier (2) [rad]
 N_C_MISSION = 64  # the mission's slots end here; a position law's private state: 64-79
 assert N_C_MISSION + 16 <= C_Q_STATE  # the laws' 64-79 end before the timing's
 
@@ -438,7 +439,7 @@ def predicted_offset(y, out, p, tgo, horizon):
 
 
 @numba.njit(**FAST)
-def touchdown_prediction(y, out, p, horizon):
+def touchdown_prediction(c, y, out, p, horizon):
     """The touchdown monitor (docs/controllers.md "The touchdown monitor"): the ABORT_* bits
     of the touchdown limits the predicted touchdown breaks (0: none), from the measurement
     and the law's disturbance estimate (trusted for ``horizon`` seconds: abort_horizon in
@@ -477,6 +478,13 @@ def touchdown_prediction(y, out, p, horizon):
     rel = max(abs(y[r + 6]), abs(y[r + 7]))
     if track > p.abort_attitude or (p.trk_align_rate > 0.0 and rel - p.trk_align_rate * tgo > p.td_max_att):
         mask |= ABORT_ATTITUDE
+    if p.abort_att_lead > 0.0 and p.trk_align_rate > 0.0 and tgo <= p.trk_align_settle + p.abort_att_lead:
+        lead = min(tgo, p.abort_att_lead)
+        for i in range(2):  # the tracking error at its rate (eta_1_dot: the relative rate + the deck's)
+            e = y[6 + i] - out.eta_1d[i]
+            e_dot = y[r + 9 + i] + deck_rate[i] - (out.eta_1d[i] - c[C_ETA_D_PREV + i]) / p.T_s
+            if abs(e + e_dot * lead) > p.td_max_att - p.trk_align_margin:
+                mask |= ABORT_ATTITUDE
     if deck > p.max_deck_inclination:
         mask |= ABORT_DECK
     return mask
@@ -488,7 +496,7 @@ def descent_monitor(t, c, y, p, out):
     wave-off when :func:`touchdown_prediction` finds a limit broken and the climb-out clears
     the deck (:func:`climb_out_clears`); below it the descent is committed."""
     if y[Y_REL + 2] > p.decision_height:
-        mask = touchdown_prediction(y, out, p, p.abort_horizon)
+        mask = touchdown_prediction(c, y, out, p, p.abort_horizon)
         if mask != 0 and climb_out_clears(y, p):
             start_wave_off(t, c, y, p, out, mask)
 
@@ -507,7 +515,7 @@ def lull_gate(t, c, y, p, out):
         c[C_LULL_T0] = t
     if (
         not (WAVE_OFF and p.gust_gate)
-        or touchdown_prediction(y, out, p, np.inf) == 0
+        or touchdown_prediction(c, y, out, p, np.inf) == 0
         or t - c[C_LULL_T0] >= p.gust_hold_timeout
     ):
         c[C_LULL] = 0.0
@@ -646,5 +654,6 @@ def builtin_control(t, c, y, p, user, out):
             psi_d, att_w = descent_attitude(c, y, p)
             group = np.int64(GROUP_TRACK)
         c[C_PSI_D] = psi_d  # one call site: one compiled specialisation (group a run-time int64)
+        c[C_ETA_D_PREV], c[C_ETA_D_PREV + 1] = out.eta_1d[0], out.eta_1d[1]  # the monitor's rate
         position_law(t, c, y, p, out, r, r_dot, r_ddot, group, psi_d, att_w)
     c[C_INIT] = 1.0

@@ -172,6 +172,7 @@ _NOMINAL = (
             "trk_climb_accel",
             "wo_clearance",
             "trk_align_rate",
+            "abort_att_lead",
             "tan_align_margin",
             "td_z",
             "td_max_sink",
@@ -374,6 +375,7 @@ def pack_nominal(sc):
     r["trk_below_deck"], r["trk_climb_rate"] = tr.below_deck, tr.climb_rate
     r["trk_climb_accel"], r["wo_clearance"] = tr.climb_accel, mi.wave_off_clearance
     r["trk_align_rate"] = math.radians(tr.align_rate_deg_s)
+    r["abort_att_lead"] = mi.abort_attitude_lead_s
     r["tan_align_margin"] = math.tan(math.radians(tr.align_margin_deg))
     # the touchdown the mission aims at: its height and limits (the monitor predicts against them)
     r["td_z"], r["td_max_sink"] = mi.z_touchdown, mi.max_sink_rate
