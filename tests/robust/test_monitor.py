@@ -80,19 +80,19 @@ def test_the_predicted_offset_is_the_drift_the_band_cannot_hold():
 
 def test_the_monitor_names_the_limit_it_predicts_broken():
     p = _nominal()
-    assert M.touchdown_prediction(np.zeros(128), _y(0.3, vz=-0.45), _out(), p, p.abort_horizon) == 0
+    assert M.touchdown_prediction(np.zeros(L.N_C), _y(0.3, vz=-0.45), _out(), p, p.abort_horizon) == 0
     cases = {
         L.ABORT_RADIUS: dict(y=_y(0.1, vz=-0.3, vxy=(2.5, 0.0))),
         L.ABORT_SINK: dict(y=_y(0.1, vz=-0.6)),
     }
     for bit, kw in cases.items():
-        assert M.touchdown_prediction(np.zeros(128), kw["y"], _out(), p, p.abort_horizon) == bit
+        assert M.touchdown_prediction(np.zeros(L.N_C), kw["y"], _out(), p, p.abort_horizon) == bit
     y = _y(0.1, vz=-0.3)
     y[7] = y[L.Y_REL + 7] = math.radians(20.0)  # pitched 20 deg relative to the deck, 0.2 s to go
-    assert M.touchdown_prediction(np.zeros(128), y, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
+    assert M.touchdown_prediction(np.zeros(L.N_C), y, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
     y = _y(0.1, vz=-0.3)
     y[15] = math.radians(12.0)  # the deck rolled beyond max_deck_inclination
-    assert M.touchdown_prediction(np.zeros(128), y, _out(), p, p.abort_horizon) & L.ABORT_DECK
+    assert M.touchdown_prediction(np.zeros(L.N_C), y, _out(), p, p.abort_horizon) & L.ABORT_DECK
 
 
 def test_the_attitude_lead_aborts_a_swing_the_loop_cannot_stop_before_touchdown():
@@ -101,7 +101,7 @@ def test_the_attitude_lead_aborts_a_swing_the_loop_cannot_stop_before_touchdown(
     max_attitude - align_margin; off (0) it never fires, and a calm descent never trips it."""
     p0 = _nominal(["mission.abort_attitude_lead_s=0"])
     p = _nominal(["mission.abort_attitude_lead_s=0.08"])
-    c = np.zeros(128)
+    c = np.zeros(L.N_C)
     y = _y(0.03, vz=-0.3)  # inside the settle time
     assert M.time_to_go(y, p) < p.trk_align_settle + p.abort_att_lead
     limit = p.td_max_att - p.trk_align_margin
@@ -126,7 +126,7 @@ def test_the_attitude_lead_aborts_a_swing_the_loop_cannot_stop_before_touchdown(
     y_hi = _y(0.6, vz=-0.45)
     y_hi[7], y_hi[L.Y_REL + 7], y_hi[L.Y_REL + 10] = math.radians(2.0), math.radians(2.0), math.radians(60.0)
     assert M.time_to_go(y_hi, p) > p.trk_align_settle + p.abort_att_lead
-    assert not M.touchdown_prediction(np.zeros(128), y_hi, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
+    assert not M.touchdown_prediction(np.zeros(L.N_C), y_hi, _out(), p, p.abort_horizon) & L.ABORT_ATTITUDE
 
 
 def test_the_climb_out_is_started_only_if_it_stops_above_the_clearance():
