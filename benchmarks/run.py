@@ -20,7 +20,8 @@ Keys:
 * ``gym_steps_per_s``: ``shipland.envs.ShipLandingEnv("rpc")`` stepped (10 ms, 10 RK4 steps)
   with a constant hover-trim rotor action (Gymnasium installed; else null);
   ``vector_env_steps_per_s``: ``ShipLandingVectorEnv(256, "rpc")`` env steps per second
-  (all 256 per call), ``vector_over_single`` their ratio, timed interleaved;
+  (all 256 per call, blocks of them on every core), ``vector_over_single`` their ratio,
+  timed interleaved, ``vector_env_steps_per_s_per_core`` the vector figure per core;
 * ``rk4_steps_per_s_single``: integration steps per second of one run (full plant,
   turbulence, the controller at every step), one core; ``rk4_steps_per_s_per_core_mc``:
   the same over the Monte-Carlo batch, per core;
@@ -202,6 +203,7 @@ def main():
         "gym_steps_per_s": gym,
         "vector_env_steps_per_s": vec,
         "vector_over_single": vec / gym if gym and vec else None,
+        "vector_env_steps_per_s_per_core": vec / min(256, default_threads()) if vec else None,
         "rk4_steps_per_s_single": sc.n_steps / single,
         "rk4_steps_per_s_per_core_mc": mc * sc.n_steps / default_threads(),
         "law_single_run_s": law_s,

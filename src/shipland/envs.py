@@ -19,6 +19,7 @@ autoreset.
 """
 
 from collections import namedtuple
+from concurrent.futures import ThreadPoolExecutor
 
 import numba
 import numpy as np
@@ -47,6 +48,7 @@ from shipland.sim.kernel.plant import sample, touched_down
 from shipland.sim.realize import realize_air, realize_run, sea_table_shape, wake_grid
 from shipland.sim.records import pack_nominal
 from shipland.sim.result import touchdown_record, touchdown_safe
+from shipland.sim.simulate import default_threads
 
 ENV_ID = "ShipLanding-v0"
 ACTIONS = ("wrench", "normalized", "rotor")
@@ -75,16 +77,17 @@ def _norm3(a, b, c):
 
 
 @numba.njit(**KERNEL)
-def env_steps(clk, pn, mode, A, lo, hi, e, active, target, weights, work, out, no_log, n_log):
-    """One env step of every active environment i (``active[i]``), in one compiled call: the
+def env_steps(clk, pn, mode, A, lo, hi, e, active, target, weights, work, out, no_log, n_log, i0, i1):
+    """One env step of every active environment i in [i0, i1) (``active[i]``), in one compiled call: the
     action A[i] (4) as rotor inputs (``mode``: 0 wrench through the nominal allocation and
     limits, 1 the same normalised to [-1, 1] between ``lo`` and ``hi``, 2 rotor inputs as
     given), held for ``clk.ctrl_every`` integration steps (``advance``), the event as a
     status (touchdown recorded in e.SUMM[i]), the shaped reward of the elapsed time on the
     true relative state, then the next observation (``sample``: noise, delay) into e.Y[i].
-    ``work`` is shared scratch; results go to ``out`` (:class:`Steps`)."""
+    ``work`` is the scratch of the calling thread; results go to ``out`` (:class:`Steps`).
+    Environments share nothing but read-only inputs, so blocks of them step in parallel."""
     h = clk.h
-    for i in range(A.shape[0]):
+    for i in range(i0, i1):
         if not active[i]:
             continue
         u = e.U[i]
@@ -320,7 +323,9 @@ class _Core:
     compiled :func:`env_steps`; the settings and spaces of one environment. Shared by
     :class:`ShipLandingEnv` (N = 1) and :class:`ShipLandingVectorEnv`."""
 
-    def __init__(self, n, scenario, overrides, control_period, target, weights, success_bonus, crash_penalty, action):
+    def __init__(
+        self, n, scenario, overrides, control_period, target, weights, success_bonus, crash_penalty, action, threads=1
+    ):
         if action not in ACTIONS:
             raise ValueError(f"action {action!r} is not one of {', '.join(ACTIONS)}")
         if overrides and hasattr(scenario, "sim"):
@@ -389,7 +394,11 @@ class _Core:
             np.zeros(n, dtype=np.bool_),
         )
         self.clock = Clock(0.0, h, self.n_steps, self.n_sub, 0)
-        self.work = new_work(0)
+        # blocks of environments step in parallel, one thread and one scratch bundle each
+        self.threads = max(1, min(threads, n))
+        self._bounds = [n * b // self.threads for b in range(self.threads + 1)]
+        self._works = [new_work(0) for _ in range(self.threads)]
+        self._pool = ThreadPoolExecutor(self.threads - 1) if self.threads > 1 else None
         self.active = np.ones(n, dtype=np.bool_)
         self._no_log, self._n_log = np.zeros((0, L.N_LOG)), np.zeros(1, dtype=np.int64)
         self._mode = MODE[action]
@@ -426,27 +435,43 @@ class _Core:
         )
         return self.obs(i), dict(zip(DRAW_NAMES, map(float, draws)))
 
-    def step(self, actions, active=None):
-        """One env step of the active environments (all by default) with ``actions`` (n, 4)."""
+    def step(self, actions, active=None, starts=()):
+        """One env step of the active environments (all by default) with ``actions`` (n, 4);
+        first, ``starts`` ((i, run, root_seed), inactive environments) start new episodes
+        (:meth:`load`), each in the thread of its block, beside the other blocks' steps."""
         a = np.ascontiguousarray(actions, dtype=float)
         if not np.all(np.isfinite(a)):
             raise ValueError(f"non-finite action {a if self.n == 1 else 'in the batch'}")
-        env_steps(
-            self.clock,
-            self.nominal,
-            self._mode,
-            a,
-            self._lo,
-            self._hi,
-            self.e,
-            self.active if active is None else active,
-            self.target,
-            np.array(self.weights),
-            self.work,
-            self.out,
-            self._no_log,
-            self._n_log,
-        )
+        active = self.active if active is None else active
+        weights, b = np.array(self.weights), self._bounds
+
+        def block(j):
+            for i, run, root_seed in starts:
+                if b[j] <= i < b[j + 1]:
+                    self.load(i, run, root_seed)
+            env_steps(
+                self.clock,
+                self.nominal,
+                self._mode,
+                a,
+                self._lo,
+                self._hi,
+                self.e,
+                active,
+                self.target,
+                weights,
+                self._works[j],
+                self.out,
+                self._no_log,
+                self._n_log,
+                b[j],
+                b[j + 1],
+            )
+
+        rest = [self._pool.submit(block, j) for j in range(1, self.threads)] if self._pool else []
+        block(0)  # in the calling thread
+        for f in rest:
+            f.result()
 
     def outcome(self, i):
         """Environment i's :class:`Outcome` of the last step: the bonus or penalty of its
@@ -502,6 +527,10 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
     later episode takes the next run number, as ``simulate(..., runs=...)`` would realise it
     (``info["run"]``). ``info``: arrays ``t`` (s), ``status`` (names), ``success`` (a
     touchdown within the scenario's limits), ``run``.
+
+    ``threads`` (default: all cores, at most ``num_envs``): contiguous blocks of environments
+    step in parallel, one per thread (the compiled step releases the GIL); the episodes do
+    not depend on it. ``close()`` stops the threads.
     """
 
     def __init__(
@@ -515,11 +544,26 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
         success_bonus=100.0,
         crash_penalty=100.0,
         action="wrench",
+        threads=None,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs {num_envs!r} must be a whole number >= 1")
+        cores = default_threads()
+        if threads is not None and (
+            isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= cores
+        ):
+            raise ValueError(f"threads {threads!r} must be a whole number in [1, {cores}] (this machine's cores)")
         self._core = core = _Core(
-            int(num_envs), scenario, overrides, control_period, target, weights, success_bonus, crash_penalty, action
+            int(num_envs),
+            scenario,
+            overrides,
+            control_period,
+            target,
+            weights,
+            success_bonus,
+            crash_penalty,
+            action,
+            int(threads or cores),
         )
         self.num_envs = core.n
         self.scenario, self.nominal, self.control_period = core.scenario, core.nominal, core.control_period
@@ -534,10 +578,11 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
         self._next_run = 0
         self.root_seed = None
 
-    def _start(self, i):
+    def _next(self, i):
+        """Environment i's next episode: (i, run, root seed); run numbers in order of i."""
         self._run[i] = self._next_run
         self._next_run += 1
-        self._obs[i] = self._core.load(i, int(self._run[i]), self.root_seed)[0]
+        return i, int(self._run[i]), self.root_seed
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -545,7 +590,8 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
         self.root_seed = int(options["root_seed"]) if "root_seed" in options else int(self.np_random.integers(0, 2**62))
         self._next_run = 0
         for i in range(self.num_envs):
-            self._start(i)
+            self._core.load(*self._next(i))
+        self._obs[:] = self._core.e.Y[:, L.Y_REL : L.Y_REL + 12]
         self._ended[:] = False
         n = self.num_envs
         info = {
@@ -564,7 +610,9 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
         if a.shape != (n, 4):
             raise ValueError(f"actions of shape {a.shape} must be ({n}, 4)")
         restart = self._ended.copy()
-        core.step(np.where(restart[:, None], 0.0, a), active=~restart)
+        # next-step autoreset: the ended episodes start again (their first observation)
+        starts = [self._next(i) for i in np.flatnonzero(restart)]
+        core.step(np.where(restart[:, None], 0.0, a), active=~restart, starts=starts)
         out, status = core.out, core.out.STATUS
         # vectorised for the running majority; Python only for the episodes that end or start
         rewards = np.where(restart, 0.0, out.REWARD)
@@ -584,11 +632,13 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
             o = core.outcome(i)
             rewards[i], names[i] = o.reward, o.status
             info["success"][i] = bool(o.touchdown and o.touchdown["success"])
-        for i in np.flatnonzero(restart):  # next-step autoreset: a new episode, its first observation
-            self._start(i)
-            info["run"][i] = self._run[i]
         self._ended = term | trunc
         return self._obs.copy(), rewards, term, trunc, info
+
+    def close_extras(self, **kwargs):
+        if self._core._pool is not None:
+            self._core._pool.shutdown()
+            self._core._pool = None
 
 
 def render_rgb(x, sc, size=(480, 320)):

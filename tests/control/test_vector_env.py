@@ -7,6 +7,7 @@ import pytest
 gymnasium = pytest.importorskip("gymnasium")
 
 from shipland.envs import ShipLandingEnv, ShipLandingVectorEnv
+from shipland.sim.simulate import default_threads
 
 pytestmark = pytest.mark.slow  # the vector environment compiles its own step kernel
 
@@ -25,8 +26,12 @@ def test_bad_num_envs_is_refused(n):
         ShipLandingVectorEnv(n, "rpc", SETS)
 
 
-def test_each_env_is_the_single_env_bit_for_bit():
-    venv = ShipLandingVectorEnv(3, "rpc", SETS)
+@pytest.mark.parametrize("threads", [1, 2])
+def test_each_env_is_the_single_env_bit_for_bit(threads):
+    if threads > default_threads():
+        pytest.skip("one core: no second thread")
+    venv = ShipLandingVectorEnv(3, "rpc", SETS, threads=threads)
+    assert venv._core.threads == threads and venv._core._bounds == ([0, 3] if threads == 1 else [0, 1, 3])
     obs, info = venv.reset(options={"root_seed": 5})
     assert obs.shape == (3, 12) and obs.dtype == np.float32 and list(info["run"]) == [0, 1, 2]
     traj = [obs]
@@ -39,10 +44,21 @@ def test_each_env_is_the_single_env_bit_for_bit():
         single = [o] + [env.step(hover(env))[0] for _ in range(4)]
         np.testing.assert_array_equal(np.array(traj)[:, i], np.array(single))
         np.testing.assert_array_equal(venv._core.e.X[i], env.state)
+    venv.close()
+    assert venv._core._pool is None
 
 
-def test_next_step_autoreset():
-    venv = ShipLandingVectorEnv(2, "rpc", SETS)
+@pytest.mark.parametrize("threads", [0, -1, True, 1.5, 10**6])
+def test_bad_threads_are_refused(threads):
+    with pytest.raises(ValueError, match=r"threads .* must be a whole number in \[1, "):
+        ShipLandingVectorEnv(2, "rpc", SETS, threads=threads)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_next_step_autoreset(threads):
+    if threads > default_threads():
+        pytest.skip("one core: no second thread")
+    venv = ShipLandingVectorEnv(2, "rpc", SETS, threads=threads)  # 2: each episode starts again in its own thread
     assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.NEXT_STEP
     venv.reset(options={"root_seed": 1})
     for k in range(5):

@@ -36,6 +36,7 @@ def warm(
         venv = ShipLandingVectorEnv(2, "landing", ["sim.duration=0.05"])
         venv.reset(seed=0)
         venv.step(np.tile(venv.single_action_space.low, (2, 1)))
+        venv.close()
         envs = "compiled"
     if not quiet:
         typer.echo(f"kernels in the cache ({time.monotonic() - t0:.0f} s); gym environments: {envs}")
