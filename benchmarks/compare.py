@@ -1,7 +1,7 @@
 """Before/after speed of the compiled engine in one invocation, interleaved.
 
     python benchmarks/compare.py --before 7fe044a [--after src] [--rounds 3]
-                                 [--mc 100] [--d2 100] [--sea 0]
+                                 [--mc 100] [--d2 100] [--sea 0] [--env 256]
 
 ``--before`` is a commit (checked out as a ``git worktree`` under the system temp folder,
 removed afterwards) or a source folder (a checkout's ``src``); ``--after`` likewise
@@ -12,7 +12,10 @@ thread, no log), the Monte-Carlo throughput of ``--mc`` 20 s ``rpc`` runs on all
 of ``--d2`` ``mc-landing-d2`` runs and (``--sea N``) of N ``mc-sea-ss5`` landings with
 quiescent timing, with the CPU seconds per run of each (``*_cpu_s``: the process's CPU
 time over the runs, all threads; less sensitive than the wall clock to the machine's other
-load). Prints one JSON object: per figure the medians over the rounds, every round's value
+load); with ``--env N``, the gym figures of ``benchmarks/run.py`` (the single env's steps/s
+and, where the tree has it, the vector env's with N environments on all cores), and
+``vector_env_over_before_single``: the after-tree's vector env over the before-tree's single
+env, per round (issue 21's figure). Prints one JSON object: per figure the medians over the rounds, every round's value
 and the after/before ratio (above 1: slower for ``single_run_s`` and the CPU times, faster
 for the throughputs).
 """
@@ -54,6 +57,13 @@ if {d2}:
     rate("mc_landing_d2_runs_per_s", load_scenario("mc-landing-d2"), {d2})
 if {sea}:
     rate("mc_sea_ss5_landings_per_s", load_scenario("mc-sea-ss5", ['mission.timing="quiescent"']), {sea})
+if {env}:
+    sys.path.insert(0, {bench!r})
+    from run import gym_steps_per_s  # this checkout's loop, on the tree under test
+    single, vector = gym_steps_per_s(20000, {env}, rounds=1)
+    out["gym_steps_per_s"] = single
+    if vector:
+        out["vector_env_steps_per_s"] = vector
 print(json.dumps(out))
 """
 KEYS = (
@@ -64,6 +74,8 @@ KEYS = (
     "mc_runs_cpu_s",
     "mc_landing_d2_runs_cpu_s",
     "mc_sea_ss5_landings_cpu_s",
+    "gym_steps_per_s",
+    "vector_env_steps_per_s",
 )
 
 
@@ -99,6 +111,7 @@ def main():
     ap.add_argument("--d2", type=int, default=0, help="mc-landing-d2 runs (0: skip)")
     ap.add_argument("--sea", type=int, default=0, help="mc-sea-ss5 quiescent landings (0: skip)")
     ap.add_argument("--singles", type=int, default=5, help="single 20 s runs per round (0: skip)")
+    ap.add_argument("--env", type=int, default=0, help="vector env size of the gym figures (0: skip)")
     ap.add_argument(
         "--caches",
         nargs=2,
@@ -106,8 +119,11 @@ def main():
         help="XDG_CACHE_HOME folders to reuse (default: new temporary ones)",
     )
     args = ap.parse_args()
-    code = CHILD.format(duration=20, singles=args.singles, mc=args.mc, d2=args.d2, sea=args.sea)
-    warm = CHILD.format(duration=0.01, singles=0, mc=0, d2=0, sea=0)
+    bench = str(Path(__file__).resolve().parent)
+    code = CHILD.format(
+        duration=20, singles=args.singles, mc=args.mc, d2=args.d2, sea=args.sea, env=args.env, bench=bench
+    )
+    warm = CHILD.format(duration=0.01, singles=0, mc=0, d2=0, sea=0, env=0, bench=bench)
     res = {"before": [], "after": []}
     worktrees = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -128,16 +144,26 @@ def main():
                 shutil.rmtree(w, ignore_errors=True)
     out = {"before": args.before, "after": args.after, "rounds": args.rounds}
     for k in KEYS:
-        if k not in res["before"][0]:
+        b_all = [r[k] for r in res["before"] if k in r]
+        a_all = [r[k] for r in res["after"] if k in r]
+        b = statistics.median(b_all) if b_all else None
+        a = statistics.median(a_all) if a_all else None
+        if b is None and a is None:
             continue
-        b = statistics.median(r[k] for r in res["before"])
-        a = statistics.median(r[k] for r in res["after"])
         out[k] = {
             "before": b,
             "after": a,
-            "after_over_before": a / b,
-            "before_all": [r[k] for r in res["before"]],
-            "after_all": [r[k] for r in res["after"]],
+            "after_over_before": a / b if a and b else None,
+            "before_all": b_all,
+            "after_all": a_all,
+        }
+    if out.get("vector_env_steps_per_s", {}).get("after") and out["gym_steps_per_s"]["before"]:
+        # the issue's figure: the new vector env against the earlier tree's single env, per round
+        out["vector_env_over_before_single"] = {
+            "median": out["vector_env_steps_per_s"]["after"] / out["gym_steps_per_s"]["before"],
+            "per_round": [
+                a["vector_env_steps_per_s"] / b["gym_steps_per_s"] for b, a in zip(res["before"], res["after"])
+            ],
         }
     print(json.dumps(out, indent=2))
 

@@ -81,21 +81,27 @@ def child(code, env_extra):
 def gym_steps_per_s(n_steps, n_envs=0, rounds=3):
     """Env steps per second of ShipLandingEnv("rpc") (rotor actions at the hover trim) and,
     with ``n_envs``, of ShipLandingVectorEnv(n_envs, "rpc"), interleaved (medians of
-    ``rounds``); (None, None) without Gymnasium."""
+    ``rounds``); (None, None) without Gymnasium, (single, None) on a tree without the vector
+    env (benchmarks/compare.py runs this on earlier trees)."""
     try:
-        from shipland.envs import ShipLandingEnv, ShipLandingVectorEnv
+        from shipland.envs import ShipLandingEnv
     except ImportError:
         return None, None
+    try:
+        from shipland.envs import ShipLandingVectorEnv
+    except ImportError:
+        n_envs = 0
     import numpy as np
 
     env = ShipLandingEnv("rpc", action="rotor")
     env.reset(options={"run": 0})
     trim = np.array([env.nominal.m * env.nominal.g, 0.0, 0.0, 0.0])
     env.step(trim)  # compile
-    venv = ShipLandingVectorEnv(max(n_envs, 1), "rpc", action="rotor")
-    venv.reset(seed=0)
-    trims = np.tile(trim, (venv.num_envs, 1))
-    venv.step(trims)
+    if n_envs:
+        venv = ShipLandingVectorEnv(n_envs, "rpc", action="rotor")
+        venv.reset(seed=0)
+        trims = np.tile(trim, (venv.num_envs, 1))
+        venv.step(trims)
     single, vector = [], []
     for _ in range(rounds):
         k, t = 0, time.perf_counter()
@@ -111,6 +117,8 @@ def gym_steps_per_s(n_steps, n_envs=0, rounds=3):
             for _ in range(calls):
                 venv.step(trims)
             vector.append(calls * n_envs / (time.perf_counter() - t))
+    if n_envs:
+        venv.close()
     return statistics.median(single), statistics.median(vector) if vector else None
 
 
