@@ -46,7 +46,7 @@ from shipland.sim.kernel.loop import (
 )
 from shipland.sim.kernel.plant import sample, touched_down
 from shipland.sim.realize import realize_air, realize_run, sea_table_shape, wake_grid
-from shipland.sim.records import pack_nominal
+from shipland.sim.records import pack_nominal, pack_truth
 from shipland.sim.result import touchdown_record, touchdown_safe
 from shipland.sim.simulate import default_threads
 
@@ -351,6 +351,7 @@ class _Core:
         self.delay = int(round(sc.noise.delay / self.control_period))
         self.n_steps = sc.n_steps
         self.nominal = pack_nominal(sc)
+        self._truth = pack_truth(sc)  # the truth record before the run's draws (realize_run's base)
         self.target = np.asarray(target, dtype=float)
         self.weights = tuple(float(w) for w in weights)
         self.success_bonus, self.crash_penalty = float(success_bonus), float(crash_penalty)
@@ -412,7 +413,7 @@ class _Core:
         from shipland.sim.realize import DRAW_NAMES
 
         e = self.e
-        pt, x0, turb, noise, draws, _, coef, _ = realize_run(self.scenario, run, root_seed, lazy_sea=True)
+        pt, x0, turb, noise, draws, _, coef, _ = realize_run(self.scenario, run, root_seed, self._truth, lazy_sea=True)
         pt["delay_steps"] = self.delay  # the sensor delay in env steps
         e.PT[i], e.X[i], e.TURB[i], e.NOISE[i], e.SEA_COEF[i] = pt, x0, turb, noise, coef
         e.SEA_N[i] = 0  # the engine computes the episode's knot table as it advances
