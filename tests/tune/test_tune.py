@@ -358,7 +358,10 @@ def test_kill_and_rerun_continues(study, tmp_path):
     assert killed.state.name in ("FAIL", "COMPLETE", "PRUNED")
     if killed.state.name == "FAIL":  # stale: failed after the grace period, queued again
         retried = [t for t in trials if t.system_attrs.get("failed_trial") == killed_running]
-        assert retried and retried[0].params == killed.params
+        # the retry keeps every value the killed trial had drawn; a kill between two draws
+        # leaves the rest to be drawn anew (optuna enqueues the drawn params only)
+        assert retried and killed.params
+        assert {k: retried[0].params.get(k) for k in killed.params} == killed.params
     assert not [t for t in trials if t.state.name in ("RUNNING", "WAITING")]
     assert json.loads((out / "summary.json").read_text())["counts"]["finished"] == 8
 
