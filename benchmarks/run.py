@@ -55,6 +55,7 @@ import time
 
 SCENARIO = "rpc"
 SETS = ["sim.duration=20"]
+N_ENVS = 256  # the vector env figure
 SPECTRAL_SETS = SETS + ['ship.model="spectral"', "ship.spectral.components=64"]
 
 CHILD = """
@@ -185,7 +186,7 @@ def main():
     t = time.perf_counter()
     simulate(sc_d2, n_runs=n_d2, log=False)
     mc_d2 = n_d2 / (time.perf_counter() - t)
-    gym, vec = gym_steps_per_s(2000 if args.quick else 20000, 256)
+    gym, vec = gym_steps_per_s(2000 if args.quick else 20000, N_ENVS)
     law_s = law_single_run_s(3 if args.quick else 7)
 
     ref_duration = 0.05 if args.quick else 0.2
@@ -211,7 +212,7 @@ def main():
         "gym_steps_per_s": gym,
         "vector_env_steps_per_s": vec,
         "vector_over_single": vec / gym if gym and vec else None,
-        "vector_env_steps_per_s_per_core": vec / min(256, default_threads()) if vec else None,
+        "vector_env_steps_per_s_per_core": vec / min(N_ENVS, default_threads()) if vec else None,
         "rk4_steps_per_s_single": sc.n_steps / single,
         "rk4_steps_per_s_per_core_mc": mc * sc.n_steps / default_threads(),
         "law_single_run_s": law_s,

@@ -469,10 +469,20 @@ class _Core:
                 b[j + 1],
             )
 
-        rest = [self._pool.submit(block, j) for j in range(1, self.threads)] if self._pool else []
+        if self._pool is None:  # one thread, or closed
+            for j in range(self.threads):
+                block(j)
+            return
+        rest = [self._pool.submit(block, j) for j in range(1, self.threads)]
         block(0)  # in the calling thread
         for f in rest:
             f.result()
+
+    def close(self):
+        """Stop the block threads (a later :meth:`step` runs every block in the caller)."""
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
 
     def outcome(self, i):
         """Environment i's :class:`Outcome` of the last step: the bonus or penalty of its
@@ -637,9 +647,7 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
         return self._obs.copy(), rewards, term, trunc, info
 
     def close_extras(self, **kwargs):
-        if self._core._pool is not None:
-            self._core._pool.shutdown()
-            self._core._pool = None
+        self._core.close()
 
 
 def render_rgb(x, sc, size=(480, 320)):

@@ -46,6 +46,9 @@ def test_each_env_is_the_single_env_bit_for_bit(threads):
         np.testing.assert_array_equal(venv._core.e.X[i], env.state)
     venv.close()
     assert venv._core._pool is None
+    x = venv._core.e.X.copy()
+    venv.step(hover(venv, 3))  # after close(): every block still steps, in the caller
+    assert not np.any(np.all(venv._core.e.X == x, axis=1))
 
 
 @pytest.mark.parametrize("threads", [0, -1, True, 1.5, 10**6])
