@@ -35,6 +35,7 @@ from shipland.control.cascade import apply_limits
 from shipland.core import layout as L
 from shipland.core.jit import KERNEL
 from shipland.models.helicopter import allocate, tau_gamma_of
+from shipland.models.relative import relative_state
 from shipland.sim.kernel.loop import (
     Clock,
     Inputs,
@@ -44,7 +45,7 @@ from shipland.sim.kernel.loop import (
     new_work,
     record_touchdown,
 )
-from shipland.sim.kernel.plant import sample, touched_down
+from shipland.sim.kernel.plant import sample, spot, touched_down
 from shipland.sim.realize import realize_air, realize_run, sea_table_shape, wake_grid
 from shipland.sim.records import pack_nominal, pack_truth
 from shipland.sim.result import touchdown_record, touchdown_safe
@@ -128,7 +129,7 @@ def env_steps(clk, pn, mode, A, lo, hi, e, active, target, weights, work, out, n
             status = L.STATUS_TOUCHDOWN
             record_touchdown(summ, t, x, rel, e.OUTS[i].phase)
         elif status != L.STATUS_TOUCHDOWN:
-            touched_down(x, pt, rel)  # rel of the current state
+            relative_state(x, rel, 0, spot(pt))  # rel of the current state
         else:
             for j in range(12):
                 rel[j] = w.rel[j]

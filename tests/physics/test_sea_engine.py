@@ -27,7 +27,7 @@ from shipland.sim.realize import realize, ship_motion
 from shipland.sim.records import pack_truth
 from shipland.sim.kernel.integrator import rk4_plant
 from shipland.sim.kernel.loop import Inputs
-from shipland.sim.kernel.plant import exogenous3
+from shipland.sim.kernel.plant import exogenous3, plant_input
 from shipland.sim.simulate import simulate
 from support.frames import Rt as _rt  # the independent numpy R_t (docs/frames.md)
 
@@ -101,7 +101,7 @@ def _ship_only(x0, pt, sea_table, h, n_steps, every, out):
     n = x.shape[0]
     xn, k1, k2, k3, k4, xs = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     inp = Inputs(pt, np.zeros((0, 6)), sea_table, np.zeros((0, 12)), np.zeros((0, 6)), np.zeros((0, 0, 0, 6)))
-    u = (pt.m * pt.g, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    u = plant_input(x, (pt.m * pt.g, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), pt)  # held: the rotor wrench once
     for k in range(n_steps + 1):
         t = k * h
         if k % every == 0:

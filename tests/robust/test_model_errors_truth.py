@@ -9,7 +9,7 @@ from shipland.config.scenario import load_scenario
 from shipland.config.schema import ScenarioError
 from shipland.core import layout as L
 from shipland.models.helicopter import helicopter_rhs
-from shipland.sim.kernel.plant import measure, plant_rhs
+from shipland.sim.kernel.plant import measure, plant_input, plant_rhs, rotor_inputs
 from shipland.sim.realize import realize
 from shipland.sim.records import pack_truth
 from shipland.sim.simulate import simulate
@@ -19,6 +19,11 @@ pytestmark = pytest.mark.slow  # the plant kernels compiled for these direct cal
 
 def _truth(sets=()):
     return pack_truth(load_scenario("rpc", list(sets)))
+
+
+def _rhs(x, u, pt, out):
+    """The truth plant's derivative at t = 0 for the held commands u (7), no disturbance."""
+    plant_rhs(0.0, x, plant_input(x, u, pt), (0.0,) * L.N_EXO, pt, out)
 
 
 def test_actuator_rhs_is_a_rate_limited_first_order_lag():
@@ -33,16 +38,16 @@ def test_actuator_rhs_is_a_rate_limited_first_order_lag():
     x[2], x[X := L.X_ACT] = 5.0, 70.0
     out = np.zeros(L.N_X)
     u = (75.0, 1.0, 0.5, -0.001, 0.0, 0.0, 0.0)
-    plant_rhs(0.0, x, u, (0.0,) * L.N_EXO, pt, out)
+    _rhs(x, u, pt, out)
     assert out[X] == pytest.approx((75.0 - 70.0) / 0.02)  # 250 N/s, under the limit
     assert out[X + 1] == pytest.approx(1.0 / 0.05)
     assert out[X + 2] == pytest.approx(5.0)  # 0.5/0.02 = 25 > 5 rad/s
     assert out[X + 3] == pytest.approx(-0.001 / 0.02)
     u = (500.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # beyond T_m_max: the lag targets the limit
-    plant_rhs(0.0, x, u, (0.0,) * L.N_EXO, pt, out)
+    _rhs(x, u, pt, out)
     assert out[X] == pytest.approx(1000.0)  # rate-limited
     x[X] = pt.act_hi[0]
-    plant_rhs(0.0, x, u, (0.0,) * L.N_EXO, pt, out)
+    _rhs(x, u, pt, out)
     assert out[X] == 0.0  # saturated at T_m_max = 181.5 N
 
 
@@ -51,8 +56,8 @@ def test_the_rotors_see_the_actuator_output_not_the_command():
     x = np.zeros(L.N_X)
     x[L.X_ACT] = 72.594
     a, b = np.zeros(L.N_X), np.zeros(L.N_X)
-    plant_rhs(0.0, x, (0.0,) * 7, (0.0,) * L.N_EXO, pt, a)  # no command, actuator at hover
-    plant_rhs(0.0, x, (150.0,) + (0.0,) * 6, (0.0,) * L.N_EXO, pt, b)
+    _rhs(x, (0.0,) * 7, pt, a)  # no command, actuator at hover
+    _rhs(x, (150.0,) + (0.0,) * 6, pt, b)
     assert a[5] == pytest.approx(b[5]) and abs(a[5]) < 0.1  # the command has no effect yet
 
 
@@ -78,8 +83,8 @@ def test_thrust_efficiency_scales_the_main_rotor_force():
     x = np.zeros(L.N_X)
     a, b = np.zeros(L.N_X), np.zeros(L.N_X)
     u = (72.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    plant_rhs(0.0, x, u, (0.0,) * L.N_EXO, pt, a)
-    plant_rhs(0.0, x, u, (0.0,) * L.N_EXO, pe, b)
+    _rhs(x, u, pt, a)
+    _rhs(x, u, pe, b)
     assert b[5] - a[5] == pytest.approx(-0.1 * 72.0 / pt.m, rel=1e-12)
 
 
@@ -148,3 +153,22 @@ def test_actuator_step_response_in_the_engine():
     assert (small.series("act_T_m")[k] - T0) / 10.0 == pytest.approx(1 - np.exp(-1), abs=0.01)
     kb = int(np.argmin(np.abs(t - 0.15)))
     assert big.series("act_T_m")[kb] - T0 == pytest.approx(1000.0 * 0.05, rel=0.02)  # 1000 N/s
+
+
+def test_the_held_rotor_wrench_is_the_rotor_model_of_the_step():
+    """Without actuator model and aero the engine computes the rotor wrench once per step
+    (plant_input); the derivative is the helicopter's Eq. (3) of what the rotors see, bit for
+    bit, and zero padding (a wrench not given) is never read there."""
+    pt = _truth()
+    pt["eff_m"], pt["eff_t"] = 0.95, 0.9
+    x = np.zeros(L.N_X)
+    x[6:12] = 0.05, -0.04, 0.3, 0.1, -0.2, 0.05
+    u = (70.0, 3.0, 0.05, -0.03, 0.0, 0.0, 0.0)
+    held = plant_input(x, u, pt)
+    assert held[:7] == u and any(v != 0.0 for v in held[7:])
+    a, b = np.zeros(L.N_X), np.zeros(L.N_X)
+    plant_rhs(0.0, x, held, (0.0,) * L.N_EXO, pt, a)
+    helicopter_rhs(0.0, x[:12], np.array(rotor_inputs(x, u, pt)), np.zeros(6), pt, b)
+    np.testing.assert_array_equal(a[:12], b[:12])
+    pa = _truth(["actuator.enabled=true"])  # the actuator states move within the step: no held wrench
+    assert plant_input(x, u, pa)[7:] == (0.0,) * 6

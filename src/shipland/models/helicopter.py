@@ -138,9 +138,16 @@ def helicopter_rhs(t, x, u, w, p, out):
     record's CG offset r = (cg_x, cg_y, cg_z) (body) the torque about the true CG is
     tau - r x f (zero offset: Eq. (3) exactly).
     """
+    helicopter_rhs_wrench(t, x, u, rotor_wrench(u, p), w, p, out)
+
+
+@numba.njit(**INLINE)
+def helicopter_rhs_wrench(t, x, u, wrench, w, p, out):
+    """:func:`helicopter_rhs` with the rotor wrench (f, tau) = ``rotor_wrench(u, p)`` given
+    (the engine computes it once per step when the rotors see held inputs over the step)."""
     eta = (x[6], x[7], x[8])
     R1 = R_t(eta)
-    f, tau0 = rotor_wrench(u, p)
+    f, tau0 = wrench
     rf = cross((p.cg_x, p.cg_y, p.cg_z), f)
     tau = (tau0[0] - rf[0], tau0[1] - rf[1], tau0[2] - rf[2])
     if p.ideal_outer_loop:

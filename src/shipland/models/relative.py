@@ -47,6 +47,15 @@ def ship_inertial_acceleration(x2, acc_body, i0=0, j0=0, r=(0.0, 0.0, 0.0)):
 
 
 @numba.njit(**INLINE)
+def relative_position(x, r=(0.0, 0.0, 0.0)):
+    """Relative position xi = xi_1 - (xi_2 + R_t2 r) of Eq. (7) (inertial, to the deck point at
+    the lever arm ``r``) from the plant state x (24): the first three components of
+    :func:`relative_state`, bit for bit."""
+    rs = matvec(R_t((x[15], x[16], x[17])), r)
+    return x[0] - (x[12] + rs[0]), x[1] - (x[13] + rs[1]), x[2] - (x[14] + rs[2])  # Eq. (7)
+
+
+@numba.njit(**INLINE)
 def relative_state(x, out, j0=0, r=(0.0, 0.0, 0.0)):
     """Relative state [xi (3), V (3), eta (3), eta_dot (3)] of Eq. (7) from the plant state
     x (24), written into out[j0:j0 + 12] (x may be the measurement y, out too), taken to the
@@ -57,11 +66,11 @@ def relative_state(x, out, j0=0, r=(0.0, 0.0, 0.0)):
     Rt2 = R_t(eta2)
     w = cross((x[21], x[22], x[23]), r)
     V2i = matvec(Rt2, (x[18] + w[0], x[19] + w[1], x[20] + w[2]))  # velocity of the spot
-    rs = matvec(Rt2, r)
+    xi = relative_position(x, r)  # Eq. (7): xi = xi_1 - xi_2 (to the spot)
     e1 = matvec(R_r(eta1), (x[9], x[10], x[11]))
     e2 = matvec(R_r(eta2), (x[21], x[22], x[23]))
     for i in range(3):
-        out[j0 + i] = x[i] - (x[12 + i] + rs[i])  # Eq. (7): xi = xi_1 - xi_2 (to the spot)
+        out[j0 + i] = xi[i]
         out[j0 + 3 + i] = x[3 + i] - V2i[i]  # Eq. (7): V = V_1 - R_t2 V_2 (to the spot)
         out[j0 + 6 + i] = x[6 + i] - x[15 + i]  # Eq. (7): eta = eta_1 - eta_2
         out[j0 + 9 + i] = e1[i] - e2[i]  # eta_dot = R_r1 Omega_1 - R_r2 Omega_2

@@ -91,12 +91,13 @@ from shipland.core.layout import (
 )
 from shipland.models.helicopter import tau_gamma_of
 from shipland.models.ship import SHIP_MODELS
-from shipland.models.relative import relative_state
+from shipland.models.relative import relative_position, relative_state
 from shipland.sim.kernel.integrator import rk4_plant
 from shipland.sim.kernel.plant import (
     apply_faults,
     exogenous3,
     n_state,
+    plant_input,
     sample,
     sea_ahead,
     spot,
@@ -241,17 +242,16 @@ def advance(clk, k0, n, inp, run, work):
         if out.touchdown_armed and touched_down(x, pt, work.rel):
             return EVENT_TOUCHDOWN, -1, k, t
         if WAVE_OFF and out.phase == PHASE_WAVE_OFF:  # forensics: the closest approach during a climb-out
-            if not out.touchdown_armed:
-                relative_state(x, work.rel, 0, spot(pt))
-            if not work.rel[2] >= run.summary[S_WO_MIN_Z]:  # NaN until the first wave-off
-                run.summary[S_WO_MIN_Z] = work.rel[2]
+            z = relative_position(x, spot(pt))[2]
+            if not z >= run.summary[S_WO_MIN_Z]:  # NaN until the first wave-off
+                run.summary[S_WO_MIN_Z] = z
         if k == clk.n_steps:
             return EVENT_END, -1, k + 1, t
         x_n = work.x_n
         rk4_plant(
             t,
             x,
-            (ua[0], ua[1], ua[2], ua[3], ua[4], ua[5], ua[6]),
+            plant_input(x, ua, pt),
             w,
             w_m,
             w_1,

@@ -39,8 +39,8 @@ from shipland.disturbances.airwake import air_velocity_at
 from shipland.disturbances.sea import KNOT_BLOCK, hermite_inline, knot_block
 from shipland.disturbances.wind import one_minus_cosine_gust, steady_wind3
 from shipland.models.aero import air_velocity, airframe_wrench, rotor_air_inputs
-from shipland.models.helicopter import f_Delta, helicopter_rhs, tau_Delta, tau_gamma_of
-from shipland.models.relative import relative_state
+from shipland.models.helicopter import f_Delta, helicopter_rhs_wrench, rotor_wrench, tau_Delta, tau_gamma_of
+from shipland.models.relative import relative_position, relative_state
 from shipland.models.rotations import R_r, R_t, matvec
 from shipland.models.ship import ship_accelerations, ship_rhs
 
@@ -53,13 +53,35 @@ def n_state(p):
     return N_X if ACTUATOR and p.act_on else N_BODY
 
 
+@numba.njit(**INLINE)
+def held_rotors(p):
+    """Whether the rotors see the held commands unchanged over an integration step: the
+    actuator model off (else they see the actuator states, which move within the step) and
+    the air not moving the rotor inputs (``wind.model`` not "aero": those depend on the
+    state)."""
+    return not (ACTUATOR and p.act_on) and not (AERO and p.aero_on)
+
+
+@numba.njit(**INLINE)
+def plant_input(x, u, p):
+    """The plant's input over one integration step from the held commands u (7): u followed
+    by the rotor wrench (f, tau; Eq. 3) of what the rotors see, computed here once for the
+    four RK4 stages where :func:`held_rotors`, else zeros (:func:`plant_rhs` then computes it
+    at each stage). 13 floats; bit for bit the same derivatives either way."""
+    if held_rotors(p):
+        f, tau = rotor_wrench(rotor_inputs(x, u, p), p)
+        return (u[0], u[1], u[2], u[3], u[4], u[5], u[6], f[0], f[1], f[2], tau[0], tau[1], tau[2])
+    return (u[0], u[1], u[2], u[3], u[4], u[5], u[6], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
 @numba.njit(**FAST)
 def plant_rhs(t, x, u, w, p, out):
-    """Truth plant: helicopter (Eq. 3), ship (Eqs. 5, 6) and actuators; x (28), u (7), w
-    (``layout.N_EXO``).
+    """Truth plant: helicopter (Eq. 3), ship (Eqs. 5, 6) and actuators; x (28), u (13:
+    :func:`plant_input`), w (``layout.N_EXO``).
 
-    u = [T_m, T_t, a_s, b_s, Pi_1 (3)]: the held commands; the last three are the designed
-    translational acceleration, used only in the ideal-outer-loop mode. w = [d_f (3),
+    u = [T_m, T_t, a_s, b_s, Pi_1 (3), f (3), tau (3)]: the held commands (Pi_1 is the designed
+    translational acceleration, used only in the ideal-outer-loop mode) and, where
+    :func:`held_rotors`, their rotor wrench (computed once per step). w = [d_f (3),
     d_tau (3), the spectral ship's wave accelerations (zeta_ddot, phi_ddot, theta_ddot)] at
     time t (``layout.W_*``). The rotors see :func:`rotor_inputs` (the actuator outputs
     x[24:28] when the actuator model is on) scaled by the run's thrust efficiencies.
@@ -69,9 +91,13 @@ def plant_rhs(t, x, u, w, p, out):
     each it was a third of the first compilation; bit for bit the same results).
     """
     ur = rotor_inputs(x, u, p)
-    if AERO and p.aero_on:  # wind.model = "aero": the rotors in moving air, the airframe's drag
-        ur, w = aero_terms(x, ur, w, p)
-    helicopter_rhs(t, x, ur, w, p, out)  # reads x[0:12], writes out[0:12]
+    if held_rotors(p):  # the rotor wrench of the held inputs, computed once per step (plant_input)
+        wrench = (u[7], u[8], u[9]), (u[10], u[11], u[12])
+    else:
+        if AERO and p.aero_on:  # wind.model = "aero": the rotors in moving air, the airframe's drag
+            ur, w = aero_terms(x, ur, w, p)
+        wrench = rotor_wrench(ur, p)
+    helicopter_rhs_wrench(t, x, ur, wrench, w, p, out)  # reads x[0:12], writes out[0:12]
     ship_rhs(t, x, p, out, 12, (w[6], w[7], w[8]))
     if ACTUATOR and p.act_on:  # first-order lag of the (saturated) command, rate-limited
         for i in range(4):
@@ -313,6 +339,9 @@ def state_event(x, p):
 @numba.njit(**INLINE)
 def touched_down(x, pt, rel):
     """Touchdown geometry: the true relative height of the landing spot is at most
-    ``mission.z_touchdown`` (``rel`` receives the relative state of x)."""
+    ``mission.z_touchdown``; then ``rel`` receives the relative state of x (the caller
+    records it), else it is left as it was (the step's check computes the height only)."""
+    if not relative_position(x, spot(pt))[2] <= pt.z_td:
+        return False
     relative_state(x, rel, 0, spot(pt))
-    return rel[2] <= pt.z_td
+    return True
