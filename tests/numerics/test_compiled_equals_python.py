@@ -49,7 +49,9 @@ def _reachable(f):
 def test_python_reference_reaches_no_compiled_code():
     funcs = _reachable(python_reference(run_batch))
     assert len(funcs) > 20  # the walk really went through the models and controllers
-    assert {"helicopter_rhs_wrench", "ntsm_terms3x2", "ftdo_vector_step", "advance", "sample"} <= {f.__name__ for f in funcs}
+    assert {"helicopter_rhs_wrench", "ntsm_terms3x2", "ftdo_vector_step", "advance", "sample"} <= {
+        f.__name__ for f in funcs
+    }
 
 
 def test_python_reference_of_a_user_kernel_reaches_no_compiled_code():

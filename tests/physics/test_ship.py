@@ -15,7 +15,7 @@ import pytest
 from shipland.config.scenario import load_scenario
 from shipland.sim.initial import to_state
 from shipland.sim.records import pack_truth
-from shipland.models.ship import ship_rhs
+from shipland.models.ship import paper_wave, ship_rhs
 from shipland.sim.kernel.integrator import make_rk4
 
 # Table 2 (displacement amplitudes: m, deg, deg; frequencies Hz) -- [heave, roll, pitch]
@@ -28,7 +28,7 @@ H = 0.01
 
 @numba.njit
 def _ship_f(t, x, u, w, p, out):
-    ship_rhs(t, x, p, out)
+    ship_rhs(t, x, p, out, 0, paper_wave(t, p))
 
 
 _rk4 = make_rk4(_ship_f)

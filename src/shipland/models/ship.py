@@ -81,26 +81,33 @@ def spot_height(lever_arm, phi, theta):
 
 
 @numba.njit(**INLINE)
-def ship_accelerations(t, x2, p, i0=0, wave=(0.0, 0.0, 0.0)):
+def paper_wave(t, p):
+    """The paper's ship's wave accelerations at time t: zeta_i sin(vartheta_i t + varrho_i)
+    for heave [m/s^2], roll and pitch [rad/s^2] (Eq. 6; one SIMD call, ``core.vmath``). The
+    engine evaluates them once per RK4 stage time, like the spectral ship's."""
+    w = sin3(p.vartheta_1 * t + p.varrho_1, p.vartheta_2 * t + p.varrho_2, p.vartheta_3 * t + p.varrho_3)
+    return p.zeta_1 * w[0], p.zeta_2 * w[1], p.zeta_3 * w[2]  # Eq. (6)
+
+
+@numba.njit(**INLINE)
+def ship_accelerations(t, x2, p, i0, wave):
     """Body-frame ship accelerations (u2, v2, w2, p2, q2, r2)_dot of Eq. (6) at time t.
 
     x2 = [xi_2, eta_2, V_2, Omega_2] (12), starting at index ``i0`` of ``x2`` (the plant
     passes its 24-state with i0 = 12, avoiding a slice in the hot loop). ``wave``: the
-    spectral ship's (zeta_ddot, phi_ddot, theta_ddot) at t (unused by the paper's ship).
+    wave accelerations (heave, roll, pitch) at t: :func:`paper_wave` for the paper's ship,
+    the spectral ship's (zeta_ddot, phi_ddot, theta_ddot).
     """
     u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
     d = ship_disturbance(t, p)
     if p.ship_model == SHIP_SPECTRAL:
         return spectral_rows(x2, i0, p, d, wave)
-    w = sin3(
-        p.vartheta_1 * t + p.varrho_1, p.vartheta_2 * t + p.varrho_2, p.vartheta_3 * t + p.varrho_3
-    )  # one SIMD call (core.vmath)
     return (
         (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
         -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
-        p.zeta_1 * w[0] + d[2],  # Eq. (6): heave
-        p.zeta_2 * w[1] + d[3],  # Eq. (6): roll
-        p.zeta_3 * w[2] + d[4],  # Eq. (6): pitch
+        wave[0] + d[2],  # Eq. (6): heave
+        wave[1] + d[3],  # Eq. (6): roll
+        wave[2] + d[4],  # Eq. (6): pitch
         ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
     )
 
@@ -178,7 +185,7 @@ def ship_disturbance(t, p):
 
 
 @numba.njit(**INLINE)
-def ship_rhs(t, x2, p, out, i0=0, wave=(0.0, 0.0, 0.0)):
+def ship_rhs(t, x2, p, out, i0, wave):
     """Derivative of the 12-element ship state [Eqs. 5, 6] held at x2[i0:i0 + 12],
     written into out[i0:i0 + 12]; ``wave``: see :func:`ship_accelerations`."""
     eta2 = (x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])

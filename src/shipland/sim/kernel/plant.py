@@ -42,7 +42,7 @@ from shipland.models.aero import air_velocity, airframe_wrench, rotor_air_inputs
 from shipland.models.helicopter import f_Delta, helicopter_rhs_wrench, rotor_wrench, tau_Delta, tau_gamma_of
 from shipland.models.relative import relative_position, relative_state
 from shipland.models.rotations import R_r, R_t, matvec
-from shipland.models.ship import ship_accelerations, ship_rhs
+from shipland.models.ship import SHIP_SPECTRAL, paper_wave, ship_accelerations, ship_rhs
 
 
 @numba.njit(**INLINE)
@@ -206,12 +206,15 @@ def sea_ahead(t, pt, inp):
 
 @numba.njit(**INLINE)
 def wave_at(t, pt, sea):
-    """The spectral ship's wave accelerations (zeta_ddot [m/s^2], phi_ddot, theta_ddot
-    [rad/s^2]) at time t from the run's knot table ``sea`` (``disturbances.sea.hermite``);
-    zeros for the paper's ship (an empty table)."""
-    if not SPECTRAL_SEA or sea.shape[0] == 0:
-        return 0.0, 0.0, 0.0
-    return hermite_inline(sea, pt.knot_dt, t)
+    """The ship's wave accelerations (heave [m/s^2], roll, pitch [rad/s^2]) at time t: the
+    spectral ship's (zeta_ddot, phi_ddot, theta_ddot) from the run's knot table ``sea``
+    (``disturbances.sea.hermite``; zeros from an empty table), the paper's ship's sinusoids
+    (``models.ship.paper_wave``)."""
+    if SPECTRAL_SEA and pt.ship_model == SHIP_SPECTRAL:
+        if sea.shape[0] == 0:
+            return 0.0, 0.0, 0.0
+        return hermite_inline(sea, pt.knot_dt, t)
+    return paper_wave(t, pt)
 
 
 @numba.njit(**INLINE)
@@ -228,8 +231,9 @@ def exogenous3(t, h, k, x, pt, inp, dtau):
     The Sec. 5 steady-plus-cosine profile and the optional 1-cosine gust are smooth
     functions of time and are evaluated at each stage (RK4 keeps its fourth order); the
     turbulence sample (:func:`turbulence_sample`) and the actuator-fault torque ``dtau``
-    are held over the step. w[6:9]: the spectral ship's wave accelerations at each stage
-    (:func:`wave_at`, a smooth Hermite interpolant). w[9:12]: the air velocity at the
+    are held over the step. w[6:9]: the ship's wave accelerations at each stage time
+    (:func:`wave_at`: the paper's sinusoids or the spectral ship's smooth Hermite
+    interpolant; the two mid stages share theirs). w[9:12]: the air velocity at the
     helicopter (:func:`air_sample`, held over the step like the turbulence; x is the state at
     the step's start).
     """
