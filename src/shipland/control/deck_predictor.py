@@ -118,26 +118,29 @@ def rls_update(state, order, lam, y, trace_max):
         for j in range(p):
             pred += state[ia + j] * state[iphi + j]
         err = z - pred
+        # P phi, each sum over j in ascending order; P is exactly symmetric (below), so row j
+        # of P is its column j and the sums run along contiguous rows (vectorised over i)
+        for i in range(p):
+            state[iq + i] = 0.0
+        for j in range(p):
+            pj = state[iphi + j]
+            for i in range(p):
+                state[iq + i] += state[ip + j * p + i] * pj
         den = lam
         for i in range(p):
-            s = 0.0
-            for j in range(p):
-                s += state[ip + i * p + j] * state[iphi + j]
-            state[iq + i] = s  # P phi
-            den += state[iphi + i] * s
+            den += state[iphi + i] * state[iq + i]
         for i in range(p):
             state[ia + i] += state[iq + i] / den * err
         tr = 0.0
         for i in range(p):
-            for j in range(p):
-                state[ip + i * p + j] -= state[iq + i] * state[iq + j] / den
-            tr += state[ip + i * p + i]
+            tr += state[ip + i * p + i] - state[iq + i] * state[iq + i] / den
         inv = 1.0 / lam if tr / lam <= trace_max else 1.0
-        for i in range(p):  # symmetrise against round-off and apply the forgetting
-            for j in range(i, p):
-                v = 0.5 * (state[ip + i * p + j] + state[ip + j * p + i]) * inv
-                state[ip + i * p + j] = v
-                state[ip + j * p + i] = v
+        # P = (P - k phi' P) / lam: entry (i, j) and (j, i) are the same operations on the same
+        # values (q_i q_j = q_j q_i), so P stays exactly symmetric from its diagonal start
+        for i in range(p):
+            qi = state[iq + i]
+            for j in range(p):
+                state[ip + i * p + j] = (state[ip + i * p + j] - qi * state[iq + j] / den) * inv
     head = int(state[_I_HEAD])
     state[ih + head] = z
     state[_I_HEAD] = (head + 1) % p
