@@ -98,16 +98,28 @@ def ship_accelerations(t, x2, p, i0, wave):
     wave accelerations (heave, roll, pitch) at t: :func:`paper_wave` for the paper's ship,
     the spectral ship's (zeta_ddot, phi_ddot, theta_ddot).
     """
-    u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
     d = ship_disturbance(t, p)
     if p.ship_model == SHIP_SPECTRAL:
         return spectral_rows(x2, i0, p, d, wave)
+    u_dot, v_dot, r_dot = surge_sway_yaw(x2, i0, p, d)
     return (
-        (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
-        -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
+        u_dot,
+        v_dot,
         wave[0] + d[2],  # Eq. (6): heave
         wave[1] + d[3],  # Eq. (6): roll
         wave[2] + d[4],  # Eq. (6): pitch
+        r_dot,
+    )
+
+
+@numba.njit(**INLINE)
+def surge_sway_yaw(x2, i0, p, d):
+    """(u2, v2, r2)_dot of Eq. (6): Fossen's 3-DOF vessel model with the Table 1 parameters
+    and the ship disturbances d (:func:`ship_disturbance`), for both ship models."""
+    u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
+    return (
+        (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
+        -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
         ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
     )
 
@@ -129,10 +141,7 @@ def spectral_rows(x2, i0, p, d, wave):
     u2, v2, w2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 8]
     Om = (x2[i0 + 9], x2[i0 + 10], x2[i0 + 11])
     eta = (x2[i0 + 3], x2[i0 + 4], x2[i0 + 5])
-    r2 = Om[2]
-    u_dot = (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11  # Eq. (6)
-    v_dot = -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22  # Eq. (6)
-    r_dot = ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33  # Eq. (6)
+    u_dot, v_dot, r_dot = surge_sway_yaw(x2, i0, p, d)
     c = cross(Om, (u2, v2, w2))
     R = R_t(eta)
     w_dot = (wave[0] + d[2] - R[2][0] * (c[0] + u_dot) - R[2][1] * (c[1] + v_dot)) / R[2][2] - c[2]
