@@ -7,8 +7,10 @@
 removed afterwards) or a source folder (a checkout's ``src``); ``--after`` likewise
 (default: this checkout's ``src``). Each tree runs in child processes with its own warm
 kernel cache (compiled once, before timing); the rounds alternate before/after so both see
-the same machine state. Per round and tree: the median of 5 single 20 s ``rpc`` runs (one
-thread, no log), the Monte-Carlo throughput of ``--mc`` 20 s ``rpc`` runs on all cores,
+the same machine state (the order alternates). Per round and tree: the median and the
+fastest of ``--singles`` single runs (one thread, no log; of ``--single`` with its ``--set``
+overrides, default 20 s ``rpc``: ``single_run_s``, ``single_run_min_s``, the latter the
+steadier figure on a shared machine), the Monte-Carlo throughput of ``--mc`` 20 s ``rpc`` runs on all cores,
 of ``--d2`` ``mc-landing-d2`` runs and (``--sea N``) of N ``mc-sea-ss5`` landings with
 quiescent timing, with the CPU seconds per run of each (``*_cpu_s``: the process's CPU
 time over the runs, all threads; less sensitive than the wall clock to the machine's other
@@ -38,13 +40,15 @@ except ImportError:  # trees from before the config layer
     from shipland.experiments.scenario import load_scenario
 from shipland.sim.simulate import simulate
 sc = load_scenario("rpc", ["sim.duration={duration}"])
-simulate(sc, log=False, threads=1)
+single = load_scenario({single!r}, {sets!r}) if {singles} else sc
+simulate(single, log=False, threads=1)
 out = {{}}
 times = []
 for _ in range({singles}):
-    t = time.perf_counter(); simulate(sc, log=False, threads=1); times.append(time.perf_counter() - t)
+    t = time.perf_counter(); simulate(single, log=False, threads=1); times.append(time.perf_counter() - t)
 if times:
     out["single_run_s"] = statistics.median(times)
+    out["single_run_min_s"] = min(times)
 def rate(key, sc, n):
     simulate(sc, n_runs=2, log=False)
     t, c = time.perf_counter(), time.process_time()
@@ -68,6 +72,7 @@ print(json.dumps(out))
 """
 KEYS = (
     "single_run_s",
+    "single_run_min_s",
     "mc_runs_per_s",
     "mc_landing_d2_runs_per_s",
     "mc_sea_ss5_landings_per_s",
@@ -110,7 +115,11 @@ def main():
     ap.add_argument("--mc", type=int, default=100, help="rpc runs of the Monte-Carlo figure (0: skip)")
     ap.add_argument("--d2", type=int, default=0, help="mc-landing-d2 runs (0: skip)")
     ap.add_argument("--sea", type=int, default=0, help="mc-sea-ss5 quiescent landings (0: skip)")
-    ap.add_argument("--singles", type=int, default=5, help="single 20 s runs per round (0: skip)")
+    ap.add_argument("--singles", type=int, default=5, help="single runs per round (0: skip)")
+    ap.add_argument("--single", default="rpc", help="scenario of the single runs (default: rpc, 20 s)")
+    ap.add_argument(
+        "--set", action="append", default=None, metavar="KEY=VALUE", help="override of the single runs' scenario"
+    )
     ap.add_argument("--env", type=int, default=0, help="vector env size of the gym figures (0: skip)")
     ap.add_argument(
         "--caches",
@@ -120,10 +129,10 @@ def main():
     )
     args = ap.parse_args()
     bench = str(Path(__file__).resolve().parent)
-    code = CHILD.format(
-        duration=20, singles=args.singles, mc=args.mc, d2=args.d2, sea=args.sea, env=args.env, bench=bench
-    )
-    warm = CHILD.format(duration=0.01, singles=0, mc=0, d2=0, sea=0, env=0, bench=bench)
+    sets = args.set if args.set is not None else (["sim.duration=20"] if args.single == "rpc" else [])
+    fig = dict(single=args.single, sets=sets, bench=bench)
+    code = CHILD.format(duration=20, singles=args.singles, mc=args.mc, d2=args.d2, sea=args.sea, env=args.env, **fig)
+    warm = CHILD.format(duration=0.01, singles=min(args.singles, 1), mc=0, d2=0, sea=0, env=0, **fig)
     res = {"before": [], "after": []}
     worktrees = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -134,9 +143,9 @@ def main():
             cb, ca = args.caches or (os.path.join(tmp, "cache-before"), os.path.join(tmp, "cache-after"))
             run(before, cb, warm)  # compile both into their caches before timing
             run(after, ca, warm)
-            for _ in range(args.rounds):
-                res["before"].append(run(before, cb, code))
-                res["after"].append(run(after, ca, code))
+            for i in range(args.rounds):  # the order alternates: neither tree always runs first
+                for key, src, cache in (("before", before, cb), ("after", after, ca))[:: 1 if i % 2 == 0 else -1]:
+                    res[key].append(run(src, cache, code))
         finally:
             repo = Path(__file__).resolve().parent.parent
             for w in worktrees:
