@@ -151,7 +151,8 @@ def main():
 
     from shipland.config.scenario import load_scenario
     from shipland.core import vmath
-    from shipland.sim.simulate import default_threads, simulate
+    from shipland.core.cores import available_cores
+    from shipland.sim.simulate import simulate
 
     sc = load_scenario(SCENARIO, SETS)
     sc_sea = load_scenario(SCENARIO, SPECTRAL_SETS)
@@ -200,7 +201,7 @@ def main():
     numpy_per_sim_s = ref / ref_duration
     out = {
         "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
-        "cores": default_threads(),
+        "cores": available_cores(),
         "python": platform.python_version(),
         "single_run_s": single,
         "single_run_spectral_s": single_sea,
@@ -212,9 +213,9 @@ def main():
         "gym_steps_per_s": gym,
         "vector_env_steps_per_s": vec,
         "vector_over_single": vec / gym if gym and vec else None,
-        "vector_env_steps_per_s_per_core": vec / min(N_ENVS, default_threads()) if vec else None,
+        "vector_env_steps_per_s_per_core": vec / min(N_ENVS, available_cores()) if vec else None,
         "rk4_steps_per_s_single": sc.n_steps / single,
-        "rk4_steps_per_s_per_core_mc": mc * sc.n_steps / default_threads(),
+        "rk4_steps_per_s_per_core_mc": mc * sc.n_steps / available_cores(),
         "law_single_run_s": law_s,
         "pid_over_fixed_time": law_s["pid"] / law_s["fixed-time"],
         "lqr_over_fixed_time": law_s["lqr"] / law_s["fixed-time"],
@@ -229,7 +230,7 @@ def main():
         "scalar_libm_floor_run_s": floor,
         "floor_over_single": floor / single,
         "floor_over_single_best": min(ns_calls) * n_calls * 1e-9 * sc.n_steps / min(times),
-        "scalar_libm_mc_limit_runs_per_s": default_threads() / floor,
+        "scalar_libm_mc_limit_runs_per_s": available_cores() / floor,
     }
     print(json.dumps(out, indent=2))
 

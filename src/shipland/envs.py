@@ -33,6 +33,7 @@ except ImportError as e:  # pragma: no cover - exercised only without the extra
 from shipland.config.scenario import load_scenario
 from shipland.control.cascade import apply_limits
 from shipland.core import layout as L
+from shipland.core.cores import available_cores
 from shipland.core.jit import KERNEL
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import relative_state
@@ -49,7 +50,6 @@ from shipland.sim.kernel.plant import sample, spot, touched_down
 from shipland.sim.realize import realize_air, realize_run, sea_table_shape, wake_grid
 from shipland.sim.records import pack_nominal, pack_truth
 from shipland.sim.result import touchdown_record, touchdown_safe
-from shipland.sim.simulate import default_threads
 
 ENV_ID = "ShipLanding-v0"
 ACTIONS = ("wrench", "normalized", "rotor")
@@ -560,7 +560,7 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs {num_envs!r} must be a whole number >= 1")
-        cores = default_threads()
+        cores = available_cores()
         if threads is not None and (
             isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= cores
         ):

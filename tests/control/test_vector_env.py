@@ -7,7 +7,7 @@ import pytest
 gymnasium = pytest.importorskip("gymnasium")
 
 from shipland.envs import ShipLandingEnv, ShipLandingVectorEnv
-from shipland.sim.simulate import default_threads
+from shipland.core.cores import available_cores
 
 pytestmark = pytest.mark.slow  # the vector environment compiles its own step kernel
 
@@ -28,7 +28,7 @@ def test_bad_num_envs_is_refused(n):
 
 @pytest.mark.parametrize("threads", [1, 2])
 def test_each_env_is_the_single_env_bit_for_bit(threads):
-    if threads > default_threads():
+    if threads > available_cores():
         pytest.skip("one core: no second thread")
     venv = ShipLandingVectorEnv(3, "rpc", SETS, threads=threads)
     assert venv._core.threads == threads and venv._core._bounds == ([0, 3] if threads == 1 else [0, 1, 3])
@@ -59,7 +59,7 @@ def test_bad_threads_are_refused(threads):
 
 @pytest.mark.parametrize("threads", [1, 2])
 def test_next_step_autoreset(threads):
-    if threads > default_threads():
+    if threads > available_cores():
         pytest.skip("one core: no second thread")
     venv = ShipLandingVectorEnv(2, "rpc", SETS, threads=threads)  # 2: each episode starts again in its own thread
     assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.NEXT_STEP

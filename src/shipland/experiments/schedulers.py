@@ -10,12 +10,12 @@ seconds and leaves no files (docs/reliability.md). Every dask-backed command tak
 """
 
 import contextlib
-import os
 import re
 import threading
 from contextlib import contextmanager
 
 from shipland.config.schema import ScenarioError, short
+from shipland.core.cores import available_cores
 
 DEFAULT_CONNECT_TIMEOUT = 10.0  # s
 MAX_CONNECT_TIMEOUT = 3600.0  # s
@@ -44,11 +44,6 @@ def parse_scheduler(spec):
             f"scheduler address like 'tcp://HOST:PORT'"
         ]
     )
-
-
-def available_cores():
-    """The cores this process may run on (its scheduler affinity)."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
 def resolve_workers(spec, workers):

@@ -5,7 +5,6 @@ and ship phases, turbulence, noise, the spectral ship's sea); the controller of 
 record of the scenario (``records.pack_nominal``) and the ``[control.user]`` record.
 """
 
-import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
 
@@ -15,6 +14,7 @@ from shipland.config.scenario import from_dict, is_validated
 from shipland.config.schema import to_dict
 from shipland.control.quiescent import builtin_state_size, deck_prewarm
 from shipland.core import layout as L
+from shipland.core.cores import available_cores
 from shipland.core.jit import python_reference
 from shipland.core.switches import GENERIC
 from shipland.sim.kernel.loop import Batch, Clock, batch_kernel
@@ -37,10 +37,6 @@ from shipland.sim.result import SimResult
 from shipland.sim.warm import ensure_compiled, scenario_switches
 
 _BLOCK = 2  # runs a worker thread realises, then simulates, at a time
-
-
-def default_threads():
-    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
 
 
 def simulate(
@@ -170,7 +166,7 @@ def simulate(
                 ),
             )
 
-    k = 1 if backend == "python" else min(N, threads or default_threads())  # GIL: no gain
+    k = 1 if backend == "python" else min(N, threads or available_cores())  # GIL: no gain
     if k <= 1:
         work()
     else:
