@@ -82,8 +82,8 @@ def plant_rhs(t, x, u, w, p, out):
     u = [T_m, T_t, a_s, b_s, Pi_1 (3), f (3), tau (3)]: the held commands (Pi_1 is the designed
     translational acceleration, used only in the ideal-outer-loop mode) and, where
     :func:`held_rotors`, their rotor wrench (computed once per step). w = [d_f (3),
-    d_tau (3), the spectral ship's wave accelerations (zeta_ddot, phi_ddot, theta_ddot)] at
-    time t (``layout.W_*``). The rotors see :func:`rotor_inputs` (the actuator outputs
+    d_tau (3), the ship's wave accelerations (heave, roll, pitch: :func:`wave_at`), the air
+    velocity (3)] at time t (``layout.W_*``). The rotors see :func:`rotor_inputs` (the actuator outputs
     x[24:28] when the actuator model is on) scaled by the run's thrust efficiencies.
     out[24:28] is written only with the actuator model on (:func:`n_state`).
 
