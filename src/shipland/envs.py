@@ -33,7 +33,7 @@ except ImportError as e:  # pragma: no cover - exercised only without the extra
 from shipland.config.scenario import load_scenario
 from shipland.control.cascade import apply_limits
 from shipland.core import layout as L
-from shipland.core.cores import available_cores
+from shipland.core.cores import available_cores, is_core_count
 from shipland.core.jit import KERNEL
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import relative_state
@@ -561,9 +561,7 @@ class ShipLandingVectorEnv(gymnasium.vector.VectorEnv):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs {num_envs!r} must be a whole number >= 1")
         cores = available_cores()
-        if threads is not None and (
-            isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= cores
-        ):
+        if threads is not None and not is_core_count(threads):
             raise ValueError(f"threads {threads!r} must be a whole number in [1, {cores}] (this machine's cores)")
         self._core = core = _Core(
             int(num_envs),

@@ -1,6 +1,7 @@
 """``--workers N`` on every command that runs a study: bad counts are exit 2 with one line and
 nothing written; the count reaches the study (threads, or a dask LocalCluster of N)."""
 
+import numpy as np
 import pytest
 
 from shipland.cli import main
@@ -49,3 +50,14 @@ def test_one_worker_gives_the_same_study(tmp_path, capsys):
     assert main(base + ["--workers", "1", "--out", str(a)]) == 0
     assert main(base + ["--out", str(b)]) == 0
     assert (a / "landings.csv").read_bytes() == (b / "landings.csv").read_bytes()
+
+
+def test_one_core_count_rule_for_workers_and_threads():
+    """--workers and the vector env's threads share core.cores.is_core_count: whole numbers
+    (numpy's too) in 1 .. the cores this process may use; no bool, float or string."""
+    from shipland.core.cores import is_core_count
+
+    cores = available_cores()
+    assert is_core_count(1) and is_core_count(cores) and is_core_count(np.int64(cores))
+    for bad in (0, -1, cores + 1, True, 1.0, "1", None):
+        assert not is_core_count(bad)

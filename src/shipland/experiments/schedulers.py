@@ -15,7 +15,7 @@ import threading
 from contextlib import contextmanager
 
 from shipland.config.schema import ScenarioError, short
-from shipland.core.cores import available_cores
+from shipland.core.cores import available_cores, is_core_count
 
 DEFAULT_CONNECT_TIMEOUT = 10.0  # s
 MAX_CONNECT_TIMEOUT = 3600.0  # s
@@ -54,7 +54,7 @@ def resolve_workers(spec, workers):
     the workers ('local:K', a running scheduler's address)."""
     kind, value = parse_scheduler(spec)
     cores = available_cores()
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= cores):
+    if workers is not None and not is_core_count(workers):
         raise SchedulerError(
             [
                 f"--workers: {short(workers)} is not allowed: expected a whole "
