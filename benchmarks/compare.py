@@ -6,8 +6,8 @@
 ``--before`` is a commit (checked out as a ``git worktree`` under the system temp folder,
 removed afterwards) or a source folder (a checkout's ``src``); ``--after`` likewise
 (default: this checkout's ``src``). Each tree runs in child processes with its own warm
-kernel cache (compiled once, before timing); the rounds alternate before/after so both see
-the same machine state (the order alternates). Per round and tree: the median and the
+kernel cache (compiled once, before timing); each round runs both trees, the one going first
+alternating, so both see the same machine state. Per round and tree: the median and the
 fastest of ``--singles`` single runs (one thread, no log; of ``--single`` with its ``--set``
 overrides, default 20 s ``rpc``: ``single_run_s``, ``single_run_min_s``, the latter the
 steadier figure on a shared machine), the Monte-Carlo throughput of ``--mc`` 20 s ``rpc`` runs on all cores,

@@ -70,8 +70,8 @@ N_U = 4  # rotor inputs [T_m, T_t, a_s, b_s]
 N_W = 6  # disturbances [d_f (3, inertial N), d_tau (3, body N m)] (logged)
 # exogenous input w of the plant at an RK4 stage time (``sim.kernel.plant.exogenous3``):
 # the disturbance force and torque, then the ship's wave accelerations (heave, roll, pitch:
-# the paper's sinusoids of Eq. 6 or the spectral ship's zeta_ddot, phi_ddot, theta_ddot), then the air velocity at the helicopter (inertial, m/s;
-# wind.model = "aero", zeros otherwise)
+# the paper's sinusoids of Eq. 6 or the spectral ship's zeta_ddot, phi_ddot, theta_ddot),
+# then the air velocity at the helicopter (inertial, m/s; wind.model = "aero", zeros otherwise)
 W_DF, W_DTAU, W_WAVE, W_AIR = 0, 3, 6, 9
 N_EXO = 12
 N_C = 96  # float64 slots of a controller's private state (zero at the start of a run); the
