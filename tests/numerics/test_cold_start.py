@@ -55,3 +55,38 @@ def test_first_process_runs_the_cached_code(tmp_path):
         np.testing.assert_allclose(ds["time"].values, b[:, 0], rtol=0, atol=1e-9)
     np.testing.assert_array_equal(a, b[:, 1:])
     assert list((tmp_path / "cache").rglob(".shipland-kernels-compiled-*"))
+
+
+LANDING = """
+import sys, numpy as np
+from shipland.config.scenario import load_scenario
+from shipland.sim.simulate import simulate
+r = simulate(load_scenario("landing", ["sim.duration=12"]), threads=1)
+np.save(sys.argv[1], np.concatenate([r.logs[0].ravel(), r.summaries[0]]))
+"""
+
+
+def _one_core():
+    os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+
+
+@pytest.mark.cold
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2, reason="needs two cores")
+def test_two_process_compilation_is_the_one_process_kernel(tmp_path):
+    """On two cores the first compilation splits between two processes (the controller in a
+    helper: ``sim.compile_child``); the kernel it leaves in the cache computes what one
+    process compiling everything (one core) leaves, bit for bit, and the markers say which
+    way each was compiled."""
+    results, markers = {}, {}
+    for way, preexec in (("two", None), ("one", _one_core)):
+        env = {k: v for k, v in os.environ.items() if k not in ("SHIPLAND_WARM_CHILD", "SHIPLAND_SPECIALISE")}
+        env["NUMBA_CACHE_DIR"] = str(tmp_path / way)
+        out = tmp_path / f"{way}.npy"
+        subprocess.run([sys.executable, "-c", LANDING, str(out)], env=env, check=True, timeout=900, preexec_fn=preexec)
+        results[way] = np.load(out)
+        (m,) = (tmp_path / way).rglob(".shipland-kernels-compiled-*")
+        markers[way] = m.read_text()
+    assert "controller compiled by the helper process: yes" in markers["two"]
+    assert "controller compiled by the helper process: no" in markers["one"]
+    assert np.isfinite(results["one"]).any()
+    np.testing.assert_array_equal(results["two"], results["one"])

@@ -24,7 +24,7 @@ from shipland.config.schema import ScenarioError
 
 #: the one-time compile notice (measured for `shipland run landing` from an empty cache on a
 #: 2-core machine: 119 s wall, 92 s CPU, 2026-12-18 at eb529bd; docs/performance.md)
-COMPILE_NOTICE = "compiling kernels (first use, about 1 min)"
+COMPILE_NOTICE = "compiling kernels (first use, 20-50 s)"
 
 
 def parse_sets(items):

@@ -112,6 +112,9 @@ def _names(code):
     return names
 
 
+_COPIES = {}  # (Python function, suffix): its specialised copy (specialise_tree)
+
+
 def specialise_tree(root, bind, suffix):
     """A compiled copy of ``root`` with the global names of ``bind`` bound to its values
     (the switches of ``core.switches``), and so, recursively, of every compiled function it
@@ -121,9 +124,10 @@ def specialise_tree(root, bind, suffix):
     numba takes a global as a compile-time constant, so ``if SWITCH and p.flag:`` with the
     switch bound to False is pruned before typing: what is switched off is not compiled.
     Each copy is named ``<qualified name>__<suffix>``: its own entries in the on-disk cache.
-    Callees are found as global names, like :func:`python_reference`.
+    Callees are found as global names, like :func:`python_reference`. A function's copy for
+    a suffix is made once per process: two trees specialised alike share it.
     """
-    reach, copies = {}, {}
+    reach = {}
 
     def reaches(d):
         py = d.py_func
@@ -138,8 +142,8 @@ def specialise_tree(root, bind, suffix):
 
     def copy(d):
         py = d.py_func
-        if py in copies:
-            return copies[py]
+        if (py, suffix) in _COPIES:
+            return _COPIES[py, suffix]
         g = dict(py.__globals__)
         names = _names(py.__code__)
         g.update({n: v for n, v in bind.items() if n in names})
@@ -151,8 +155,8 @@ def specialise_tree(root, bind, suffix):
         opts = {k: v for k, v in d.targetoptions.items() if k != "nopython"}
         if d._cache.__class__.__name__ != "NullCache":
             opts["cache"] = True
-        copies[py] = numba.njit(**opts)(new)
-        return copies[py]
+        _COPIES[py, suffix] = numba.njit(**opts)(new)
+        return _COPIES[py, suffix]
 
     return copy(root) if reaches(root) else root
 

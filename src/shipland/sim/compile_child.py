@@ -1,24 +1,72 @@
-"""The child process of the kernels' first compilation (``python -m shipland.sim.compile_child``,
-started by :func:`shipland.sim.warm.ensure_compiled`; ``sim.warm`` says why a child): short
-runs that compile the built-in kernels into the on-disk cache, then the marker."""
+"""The child process of the kernels' first compilation (``python -m shipland.sim.compile_child
+KEY ...``, started by :func:`shipland.sim.warm.ensure_compiled`; ``sim.warm`` says why a
+child): short runs that compile the built-in kernels into the on-disk cache, then the marker.
 
+With two cores or more the compilation runs in two processes: a helper (``--control KEY
+...``) compiles the controllers (``sim.kernel.loop.control_kernel``, with the types the run
+loop calls them with) while this process compiles the plant side (the run loop without its
+controller: ``loop.no_control``); then this process compiles the whole kernels, which find
+the controllers in the cache. The cache holds each function's code and a caller links its
+callees' optimised IR whether it compiled them or loaded them, so the kernels are the
+same code as one process compiling everything (tests/numerics/test_cold_start.py: bit for
+bit), in about two thirds of the time (docs/performance.md).
+"""
+
+import os
+import subprocess
 import sys
 
+from shipland.core.cores import available_cores
 from shipland.core.switches import GENERIC, key
 from shipland.sim.warm import marker, switches_of_key
 
 
+def _short():
+    from shipland.config.scenario import load_scenario
+
+    return load_scenario("landing", ["sim.duration=0.01"])
+
+
+def compile_control(keys):
+    """Compile the built-in controllers of the kernels specialised as ``keys`` say (the helper
+    process's part)."""
+    from shipland.sim.kernel.loop import control_kernel, control_signature
+    from shipland.sim.records import pack_nominal, pack_user
+
+    sc = _short()
+    sig = control_signature(pack_nominal(sc), pack_user(sc.control.user))
+    for k in keys:
+        control_kernel(switches_of_key(k)).compile(sig)
+
+
 def compile_builtin(keys=None):
     """Compile the built-in batch kernel, specialised as each of ``keys`` says
-    (``core.switches.key``), into the cache (what the child process runs), with a marker each."""
-    from shipland.config.scenario import load_scenario
+    (``core.switches.key``), into the cache (what the child process runs), with a marker each
+    that says whether the controller came from the helper's cache entries."""
+    from shipland.sim.kernel.loop import control_kernel, no_control
     from shipland.sim.simulate import simulate
 
-    sc = load_scenario("landing", ["sim.duration=0.01"])
-    for k in keys or (key(GENERIC),):
+    keys = list(keys or (key(GENERIC),))
+    sc = _short()
+    helper = None
+    if available_cores() > 1:
+        helper = subprocess.Popen(
+            [sys.executable, "-m", "shipland.sim.compile_child", "--control", *keys],
+            env=os.environ,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        for k in keys:
+            simulate(sc, threads=1, specialise=switches_of_key(k), controller=no_control)
+        helper.wait()  # whatever it did: a controller not in the cache is compiled below
+    for k in keys:
         switches = switches_of_key(k)
         simulate(sc, threads=1, specialise=switches)
-        marker(switches).write_text(f"the built-in kernel {k} of this source version is in this cache\n")
+        hits = sum(control_kernel(switches).stats.cache_hits.values())
+        marker(switches).write_text(
+            f"the built-in kernel {k} of this source version is in this cache\n"
+            f"controller compiled by the helper process: {'yes' if hits else 'no'}\n"
+        )
 
 
 def compile_studies():
@@ -35,4 +83,7 @@ def compile_studies():
 
 
 if __name__ == "__main__":
-    compile_builtin(sys.argv[1:])
+    if sys.argv[1:2] == ["--control"]:
+        compile_control(sys.argv[2:])
+    else:
+        compile_builtin(sys.argv[1:])

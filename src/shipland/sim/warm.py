@@ -10,7 +10,8 @@ agree bit for bit).
 
 The kernel modules (``sim.kernel``) know nothing of this; ``sim.simulate`` calls
 :func:`ensure_compiled` before it runs them; the child's entry point, which runs
-``simulate``, is ``sim.compile_child`` (so this module imports nothing of ``simulate``).
+``simulate``, is ``sim.compile_child`` (so this module imports nothing of ``simulate``);
+on two cores it compiles the controllers in a helper process while it compiles the plant.
 """
 
 import os

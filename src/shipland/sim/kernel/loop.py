@@ -29,6 +29,7 @@ from shipland.control.mission import builtin_control
 from shipland.core.jit import INLINE, KERNEL, STEP, specialise, specialise_tree
 from shipland.core.switches import ACTUATOR, GENERIC, NAMES, WAVE_OFF, key
 from shipland.core.layout import (
+    CONTROL_OUT_DTYPE,
     DESCENT_TRACKING,
     EVENT_DIVERGED,
     EVENT_END,
@@ -394,7 +395,49 @@ run_batch = numba.njit(**KERNEL)(
     specialise(_run_batch, run_one=numba.njit(**STEP)(specialise(_run_one, control=builtin_control)))
 )
 _USER_KERNELS = {}
-_SPECIALISED = {}
+
+
+def _uncached(flags):
+    return {k: v for k, v in flags.items() if k != "cache"}
+
+
+@numba.njit(**_uncached(STEP))
+def no_control(t, c, y, p, user, out):
+    """No controller (the outputs stay as :func:`reset_control_out` left them): with it
+    :func:`batch_kernel` gives the built-in kernel's run loop without its controller,
+    compiled without a cache of its own. Compiling that compiles (and caches) the plant side
+    alone, ``advance`` and ``sample`` with the very types of the built-in kernel, while
+    another process compiles the controller (:func:`control_kernel`; ``sim.compile_child``:
+    the first compilation on two cores)."""
+
+
+_plant_batch = numba.njit(**_uncached(KERNEL))(
+    specialise(_run_batch, run_one=numba.njit(**_uncached(STEP))(specialise(_run_one, control=no_control)))
+)
+
+
+def _specialised(root, switches):
+    """``root`` compiled with ``switches`` (``core.jit.specialise_tree``; the suffix names
+    the copies, so the copies of a function in two trees share their cache entries)."""
+    switches = tuple(bool(v) for v in switches)
+    if switches == GENERIC:
+        return root
+    return specialise_tree(root, dict(zip(NAMES, switches)), "s" + key(switches))
+
+
+def control_kernel(switches=GENERIC):
+    """The built-in controller of :func:`batch_kernel`'s kernel with ``switches`` (the same
+    compiled copy: its own cache entries)."""
+    return _specialised(builtin_control, switches)
+
+
+def control_signature(pn, user):
+    """The argument types the run loop calls the controller with (``_run_one``: ``t``, the
+    run's row of the controller states, the measurement, the nominal and user records, the
+    run's output record), so that :func:`control_kernel` can be compiled on its own."""
+    vec = numba.types.float64[::1]
+    out = numba.typeof(np.zeros(1, dtype=CONTROL_OUT_DTYPE)).dtype
+    return (numba.types.float64, vec, vec, numba.typeof(pn), numba.typeof(user), out)
 
 
 def batch_kernel(control=None, switches=GENERIC):
@@ -403,16 +446,11 @@ def batch_kernel(control=None, switches=GENERIC):
 
     ``switches`` (``core.switches.NAMES`` order): the built-in kernel specialised with those
     features compiled in only (``core.jit.specialise_tree``; :func:`switches_of` gives a
-    study's); a user's controller always gets the generic plant.
+    study's); a user's controller always gets the generic plant. ``control=no_control``:
+    the built-in kernel's run loop without its controller (:func:`no_control`).
     """
-    if control is None:
-        switches = tuple(bool(v) for v in switches)
-        if switches == GENERIC:
-            return run_batch
-        if switches not in _SPECIALISED:
-            bind = dict(zip(NAMES, switches))
-            _SPECIALISED[switches] = specialise_tree(run_batch, bind, "s" + key(switches))
-        return _SPECIALISED[switches]
+    if control is None or control is no_control:
+        return _specialised(run_batch if control is None else _plant_batch, switches)
     if control not in _USER_KERNELS:
         # with numba's runtime: a user's controller may allocate (callees inherit the flag)
         jit = dict(nogil=True, error_model="numpy")
