@@ -20,6 +20,10 @@ from shipland.core.cores import available_cores
 from shipland.core.switches import GENERIC, key
 from shipland.sim.warm import marker, switches_of_key
 
+#: how long the compile child waits for its helper (a hung helper must not hang the first
+#: run; the controller then compiles in the child, as on one core)
+HELPER_TIMEOUT_S = 600.0
+
 
 def _short():
     from shipland.config.scenario import load_scenario
@@ -58,7 +62,11 @@ def compile_builtin(keys=None):
         )
         for k in keys:
             simulate(sc, threads=1, specialise=switches_of_key(k), controller=no_control)
-        helper.wait()  # whatever it did: a controller not in the cache is compiled below
+        try:  # whatever it did: a controller not in the cache is compiled below
+            helper.wait(timeout=HELPER_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            helper.kill()
+            helper.wait()
     for k in keys:
         switches = switches_of_key(k)
         simulate(sc, threads=1, specialise=switches)
