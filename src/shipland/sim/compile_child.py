@@ -9,7 +9,7 @@ controller: ``loop.no_control``); then this process compiles the whole kernels, 
 the controllers in the cache. The cache holds each function's code and a caller links its
 callees' optimised IR whether it compiled them or loaded them, so the kernels are the
 same code as one process compiling everything (tests/numerics/test_cold_start.py: bit for
-bit), in about two thirds of the time (docs/performance.md).
+bit), in about 0.6 of the time (docs/performance.md, issue 21, seventh round).
 """
 
 import os
@@ -52,7 +52,6 @@ def compile_builtin(keys=None):
 
     keys = list(keys or (key(GENERIC),))
     sc = _short()
-    helper = None
     if available_cores() > 1:
         helper = subprocess.Popen(
             [sys.executable, "-m", "shipland.sim.compile_child", "--control", *keys],
