@@ -127,6 +127,8 @@ def specialise_tree(root, bind, suffix):
     Callees are found as global names, like :func:`python_reference`. A function's copy for
     a suffix is made once per process: two trees specialised alike share it.
     """
+    if (root.py_func, suffix) in _COPIES:
+        return _COPIES[root.py_func, suffix]
     reach = {}
 
     def reaches(d):

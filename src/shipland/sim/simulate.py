@@ -114,7 +114,7 @@ def simulate(
     n_logged = np.zeros(N, dtype=np.int64)
 
     if specialise is True:
-        switches = scenario_switches(sc)
+        switches = scenario_switches(sc, base, pn)
     else:
         switches = GENERIC if specialise is False else tuple(bool(v) for v in specialise)
     ensure_compiled(switches=switches if controller is None else GENERIC)

@@ -38,19 +38,23 @@ def switches_of_key(k):
     return tuple(bool(int(k, 16) >> i & 1) for i in range(len(NAMES)))
 
 
-def scenario_switches(sc):
+def scenario_switches(sc, pt=None, pn=None):
     """The switches of a scenario's built-in kernel (``sim.kernel.loop.switches_of``); the
     generic kernel's with ``SHIPLAND_SPECIALISE=0`` (one compilation for every scenario: the
-    test suite, a study over many configurations)."""
-    return GENERIC if os.environ.get("SHIPLAND_SPECIALISE", "1") == "0" else features_of(sc)
+    test suite, a study over many configurations). ``pt``, ``pn``: its truth and nominal
+    records, if the caller has them (:func:`features_of`)."""
+    return GENERIC if os.environ.get("SHIPLAND_SPECIALISE", "1") == "0" else features_of(sc, pt, pn)
 
 
-def features_of(sc):
-    """The switches of the features the scenario's runs use (``sim.kernel.loop.switches_of``)."""
+def features_of(sc, pt=None, pn=None):
+    """The switches of the features the scenario's runs use (``sim.kernel.loop.switches_of``),
+    from its truth and nominal records ``pt``, ``pn`` (packed here if not given: packing the
+    nominal record of an open-loop scenario solves the hover trim, milliseconds)."""
     from shipland.sim.kernel.loop import switches_of
     from shipland.sim.records import pack_nominal, pack_truth
 
-    return switches_of(pack_truth(sc), pack_nominal(sc), sc.sim.duration)
+    pt = pack_truth(sc) if pt is None else pt
+    return switches_of(pt, pack_nominal(sc) if pn is None else pn, sc.sim.duration)
 
 
 def shipped_switches():
