@@ -125,7 +125,8 @@ def specialise_tree(root, bind, suffix):
     switch bound to False is pruned before typing: what is switched off is not compiled.
     Each copy is named ``<qualified name>__<suffix>``: its own entries in the on-disk cache.
     Callees are found as global names, like :func:`python_reference`. A function's copy for
-    a suffix is made once per process: two trees specialised alike share it.
+    a suffix is made once per process (one ``bind`` per ``suffix``): two trees specialised
+    alike share it.
     """
     if (root.py_func, suffix) in _COPIES:
         return _COPIES[root.py_func, suffix]
