@@ -2,14 +2,16 @@
 KEY ...``, started by :func:`shipland.sim.warm.ensure_compiled`; ``sim.warm`` says why a
 child): short runs that compile the built-in kernels into the on-disk cache, then the marker.
 
-With two cores or more the compilation runs in two processes: a helper (``--control KEY
-...``) compiles the controllers (``sim.kernel.loop.control_kernel``, with the types the run
-loop calls them with) while this process compiles the plant side (the run loop without its
-controller: ``loop.no_control``); then this process compiles the whole kernels, which find
-the controllers in the cache. The cache holds each function's code and a caller links its
-callees' optimised IR whether it compiled them or loaded them, so the kernels are the
-same code as one process compiling everything (tests/numerics/test_cold_start.py: bit for
-bit), in about 0.6 of the time (docs/performance.md, issue 21, seventh round).
+With two cores or more the compilation runs in two processes. One kernel (a first run): a
+helper (``--control KEY``) compiles its controller (``sim.kernel.loop.control_kernel``, with
+the types the run loop calls it with) while this process compiles the plant side (the run
+loop without its controller: ``loop.no_control``); then this process compiles the whole
+kernel, which finds the controller in the cache. Several kernels (``shipland warm``): a
+helper (``--whole KEY ...``) compiles every other one, this process the rest. The cache
+holds each function's code and a caller links its callees' optimised IR whether it
+compiled them or loaded them, so the kernels are the same code as one process compiling
+everything (tests/numerics/test_cold_start.py: bit for bit), in about 0.6 of the time
+(docs/performance.md, issue 21, seventh round).
 """
 
 import os
@@ -20,8 +22,8 @@ from shipland.core.cores import available_cores
 from shipland.core.switches import GENERIC, key
 from shipland.sim.warm import marker, switches_of_key
 
-#: how long the compile child waits for its helper (a hung helper must not hang the first
-#: run; the controller then compiles in the child, as on one core)
+#: how long the compile child waits for its helper, per kernel (a hung helper must not hang
+#: the first run; the controller then compiles in the child, as on one core)
 HELPER_TIMEOUT_S = 600.0
 
 
@@ -43,29 +45,46 @@ def compile_control(keys):
         control_kernel(switches_of_key(k)).compile(sig)
 
 
-def compile_builtin(keys=None):
+def _helper(mode, keys):
+    """The helper process compiling ``keys`` (``mode``: ``--control`` or ``--whole``)."""
+    p = subprocess.Popen(
+        [sys.executable, "-m", "shipland.sim.compile_child", mode, *keys],
+        env=os.environ,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    p.n_keys = len(keys)
+    return p
+
+
+def _wait(helper):
+    """Wait for ``helper``, at most ``HELPER_TIMEOUT_S`` per key: whatever it did, what is
+    not in the cache is compiled where it is next needed."""
+    try:
+        helper.wait(timeout=HELPER_TIMEOUT_S * helper.n_keys)
+    except subprocess.TimeoutExpired:
+        helper.kill()
+        helper.wait()
+
+
+def compile_builtin(keys=None, split=True):
     """Compile the built-in batch kernel, specialised as each of ``keys`` says
     (``core.switches.key``), into the cache (what the child process runs), with a marker each
-    that says whether the controller came from the helper's cache entries."""
+    that says whether the controller came from the helper's cache entries. With two cores
+    and ``split``: one key, its controller in a helper process (module docstring); several
+    (``shipland warm``), every other one whole in a helper, the rest here."""
     from shipland.sim.kernel.loop import control_kernel, no_control
     from shipland.sim.simulate import simulate
 
     keys = list(keys or (key(GENERIC),))
     sc = _short()
-    if available_cores() > 1:
-        helper = subprocess.Popen(
-            [sys.executable, "-m", "shipland.sim.compile_child", "--control", *keys],
-            env=os.environ,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        for k in keys:
-            simulate(sc, threads=1, specialise=switches_of_key(k), controller=no_control)
-        try:  # whatever it did: a controller not in the cache is compiled below
-            helper.wait(timeout=HELPER_TIMEOUT_S)
-        except subprocess.TimeoutExpired:
-            helper.kill()
-            helper.wait()
+    whole = None
+    if split and available_cores() > 1 and len(keys) > 1:
+        whole, keys = _helper("--whole", keys[1::2]), keys[::2]
+    elif split and available_cores() > 1:
+        control = _helper("--control", keys)
+        simulate(sc, threads=1, specialise=switches_of_key(keys[0]), controller=no_control)
+        _wait(control)
     for k in keys:
         switches = switches_of_key(k)
         simulate(sc, threads=1, specialise=switches)
@@ -74,6 +93,8 @@ def compile_builtin(keys=None):
             f"the built-in kernel {k} of this source version is in this cache\n"
             f"controller compiled by the helper process: {'yes' if hits else 'no'}\n"
         )
+    if whole is not None:
+        _wait(whole)
 
 
 def compile_studies():
@@ -92,5 +113,7 @@ def compile_studies():
 if __name__ == "__main__":
     if sys.argv[1:2] == ["--control"]:
         compile_control(sys.argv[2:])
+    elif sys.argv[1:2] == ["--whole"]:
+        compile_builtin(sys.argv[2:], split=False)
     else:
         compile_builtin(sys.argv[1:])
