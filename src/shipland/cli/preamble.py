@@ -23,8 +23,11 @@ from shipland.cli.format import echo
 from shipland.config.schema import ScenarioError
 
 #: the one-time compile notice (measured for `shipland run landing` from an empty cache on a
-#: 2-core machine: 119 s wall, 92 s CPU, 2026-12-18 at eb529bd; docs/performance.md)
+#: 2-core machine: 23-28 s, 39 s on one core, 2026-12-25; docs/performance.md, issue 21,
+#: seventh round)
 COMPILE_NOTICE = "compiling kernels (first use, 20-50 s)"
+#: ``shipland warm``'s (every built-in kernel: 186 s on that machine, 344 s in one process)
+WARM_NOTICE = "compiling every built-in kernel (3-6 min)"
 
 
 def parse_sets(items):
@@ -94,10 +97,9 @@ def out_dir_for(out, kind, name=None, seed=None, **parts):
 class _Spinner:
     """The one-time compile notice on stderr: a spinner on a terminal, one line elsewhere."""
 
-    TEXT = COMPILE_NOTICE
-
-    def __init__(self, stream=None):
+    def __init__(self, stream=None, text=COMPILE_NOTICE):
         self.stream = stream or sys.stderr
+        self.text = text
         self.thread = self.t0 = None
         self.done = threading.Event()
 
@@ -105,7 +107,7 @@ class _Spinner:
         self.t0 = time.monotonic()
         tty = getattr(self.stream, "isatty", lambda: False)()
         if not tty:
-            print(f"{self.TEXT} ...", file=self.stream, flush=True)
+            print(f"{self.text} ...", file=self.stream, flush=True)
             return
         self.thread = threading.Thread(target=self._spin, daemon=True)
         self.thread.start()
@@ -115,7 +117,7 @@ class _Spinner:
         k = 0
         while not self.done.wait(0.1):
             print(
-                f"\r{frames[k % 4]} {self.TEXT} {time.monotonic() - self.t0:4.0f} s",
+                f"\r{frames[k % 4]} {self.text} {time.monotonic() - self.t0:4.0f} s",
                 end="",
                 file=self.stream,
                 flush=True,
@@ -153,7 +155,7 @@ def warm_kernels(sc=None, every=False):
         switches = GENERIC
     else:
         switches = scenario_switches(sc)
-    spinner = _Spinner()
+    spinner = _Spinner(text=WARM_NOTICE if every else COMPILE_NOTICE)
     try:
         ensure_compiled(notify=spinner.start, switches=switches)
     finally:
