@@ -47,21 +47,19 @@ def compile_control(keys):
 
 def _helper(mode, keys):
     """The helper process compiling ``keys`` (``mode``: ``--control`` or ``--whole``)."""
-    p = subprocess.Popen(
+    return subprocess.Popen(
         [sys.executable, "-m", "shipland.sim.compile_child", mode, *keys],
         env=os.environ,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    p.n_keys = len(keys)
-    return p
 
 
-def _wait(helper):
+def _wait(helper, n_keys):
     """Wait for ``helper``, at most ``HELPER_TIMEOUT_S`` per key: whatever it did, what is
     not in the cache is compiled where it is next needed."""
     try:
-        helper.wait(timeout=HELPER_TIMEOUT_S * helper.n_keys)
+        helper.wait(timeout=HELPER_TIMEOUT_S * n_keys)
     except subprocess.TimeoutExpired:
         helper.kill()
         helper.wait()
@@ -78,13 +76,13 @@ def compile_builtin(keys=None, split=True):
 
     keys = list(keys or (key(GENERIC),))
     sc = _short()
-    whole = None
-    if split and available_cores() > 1 and len(keys) > 1:
-        whole, keys = _helper("--whole", keys[1::2]), keys[::2]
+    whole, others = None, keys[1::2]
+    if split and available_cores() > 1 and others:
+        whole, keys = _helper("--whole", others), keys[::2]
     elif split and available_cores() > 1:
         control = _helper("--control", keys)
         simulate(sc, threads=1, specialise=switches_of_key(keys[0]), controller=no_control)
-        _wait(control)
+        _wait(control, 1)
     for k in keys:
         switches = switches_of_key(k)
         simulate(sc, threads=1, specialise=switches)
@@ -94,7 +92,7 @@ def compile_builtin(keys=None, split=True):
             f"controller compiled by the helper process: {'yes' if hits else 'no'}\n"
         )
     if whole is not None:
-        _wait(whole)
+        _wait(whole, len(others))
 
 
 def compile_studies():
