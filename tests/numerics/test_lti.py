@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from shipland.disturbances.lti import c2d_zoh, lfilter_tdf2, ss2tf, tf2ss
+from shipland.disturbances.lti import c2d_zoh, lfilter_columns, lfilter_tdf2, ss2tf, tf2ss
 from shipland.disturbances.turbulence import shaping_filter
 
 
@@ -42,3 +42,25 @@ def test_simulation_does_not_import_scipy_signal():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_columns_filter_each_column_as_on_its_own():
+    """``lfilter_columns`` (the turbulence channels in one pass) gives each column exactly
+    what scipy's lfilter gives it alone, for filters of different orders, with the input and
+    output gains applied as separate products."""
+    designs = [ss2tf(*c2d_zoh(*tf2ss(*shaping_filter(f, 1.0, L, 10.0)), 0.01)) for f, L in (("x", 23.0), ("j", 3.0))]
+    rng = np.random.default_rng(2)
+    x = rng.standard_normal((300, 2))
+    g_in, g_out = np.array([0.7, 1.3]), np.array([2.0, 0.3])
+    b, a, zi = np.zeros((2, 4)), np.zeros((2, 4)), np.zeros((2, 3))
+    n = np.array([len(bc) for bc, _ in designs])
+    assert list(n) == [3, 4]  # orders 2 and 3: the shorter row's tail is unused
+    zs = [rng.standard_normal(k - 1) for k in n]
+    for c, ((bc, ac), z) in enumerate(zip(designs, zs)):
+        b[c, : n[c]], a[c, : n[c]], zi[c, : n[c] - 1] = bc, ac, z
+    b[0, 3] = a[0, 3] = zi[0, 2] = np.nan  # never read
+    y = np.empty_like(x)
+    lfilter_columns(b, a, n, x, zi, g_in, g_out, y)
+    for c, ((bc, ac), z) in enumerate(zip(designs, zs)):
+        ref = scipy.signal.lfilter(bc, ac, g_in[c] * x[:, c], zi=z)[0]
+        assert np.array_equal(y[:, c], g_out[c] * ref)

@@ -78,7 +78,7 @@ def deck_sample(c, y, p):
         _predictor_init(st, p)
     n = c[C_Q_COUNT]
     c[C_Q_COUNT] = n + 1.0
-    if n % p.pred_every != 0.0:
+    if int(n) % p.pred_every != 0:  # n counts samples (a whole number): integer arithmetic
         return
     eta2 = vec3(y, 15)
     w = cross(vec3(y, 21), (p.r_spot_x, p.r_spot_y, p.r_spot_z))

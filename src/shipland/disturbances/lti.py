@@ -49,18 +49,39 @@ def ss2tf(A, B, C, D):
     return num, den
 
 
-@numba.njit(**KERNEL)
 def lfilter_tdf2(b, a, x, zi):
     """y = filter(b, a, x) with initial state zi, transposed direct form II, a[0] == 1
-    (the recursion of scipy.signal.lfilter)."""
-    n = b.shape[0]
+    (the recursion of scipy.signal.lfilter): :func:`lfilter_columns` with one column."""
+    n = len(b)
+    y = np.empty((len(x), 1))
+    lfilter_columns(
+        np.reshape(b, (1, n)),
+        np.reshape(a, (1, n)),
+        np.array([n]),
+        np.reshape(x, (-1, 1)),
+        np.reshape(zi, (1, n - 1)),
+        np.ones(1),
+        np.ones(1),
+        y,
+    )
+    return y[:, 0]
+
+
+@numba.njit(**KERNEL)
+def lfilter_columns(b, a, n, x, zi, gain_in, gain_out, y):
+    """y[:, c] = gain_out[c] filter(b[c], a[c], gain_in[c] x[:, c]) for each column c of
+    x (time-major, as drawn), one pass over the rows: the recursion of scipy.signal.lfilter
+    (transposed direct form II, a[c, 0] == 1) of order n[c] - 1, from the initial state
+    zi[c, :n[c] - 1]; rows b[c], a[c] hold n[c] coefficients (the rest unused). The same
+    operations, in the same order, as a filter of each column on its own (a gain of 1.0 is
+    exact)."""
     z = zi.copy()
-    y = np.empty(x.shape[0])
     for k in range(x.shape[0]):
-        xk = x[k]
-        yk = z[0] + b[0] * xk
-        for i in range(n - 2):
-            z[i] = z[i + 1] + xk * b[i + 1] - yk * a[i + 1]
-        z[n - 2] = xk * b[n - 1] - yk * a[n - 1]
-        y[k] = yk
-    return y
+        for c in range(x.shape[1]):
+            m = n[c]
+            xk = gain_in[c] * x[k, c]
+            yk = z[c, 0] + b[c, 0] * xk
+            for i in range(m - 2):
+                z[c, i] = z[c, i + 1] + xk * b[c, i + 1] - yk * a[c, i + 1]
+            z[c, m - 2] = xk * b[c, m - 1] - yk * a[c, m - 1]
+            y[k, c] = gain_out[c] * yk

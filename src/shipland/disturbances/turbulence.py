@@ -91,7 +91,7 @@ import math
 
 import numpy as np
 
-from shipland.disturbances.lti import c2d_zoh, lfilter_tdf2, ss2tf, tf2ss
+from shipland.disturbances.lti import c2d_zoh, lfilter_columns, ss2tf, tf2ss
 
 __all__ = [
     "CHANNELS",
@@ -307,14 +307,17 @@ def _realize(rng, duration, rate_hz, sigma, L, V_wind, normalization, forms):
     designs = [_channel_design(f, float(l), float(V_wind), float(rate_hz), normalization) for f, l in zip(forms, L)]
     z0 = rng.standard_normal(sum(_ORDER[f] for f in forms))
     w = rng.standard_normal((n_samples, nch))
-    out = np.empty((n_samples, nch))
+    m = max(len(d[0]) for d in designs)
+    b, a, zi = np.zeros((nch, m)), np.zeros((nch, m)), np.zeros((nch, m - 1))
     i0 = 0
-    for ch, (b, a, s, noise_std) in enumerate(designs):
+    for ch, (bc, ac, s, _) in enumerate(designs):
         n = s.shape[0]
-        zi = s @ z0[i0 : i0 + n]
+        b[ch, : n + 1], a[ch, : n + 1] = bc, ac
+        zi[ch, :n] = s @ z0[i0 : i0 + n]
         i0 += n
-        y = lfilter_tdf2(b, a, noise_std * w[:, ch], zi)
-        out[:, ch] = sigma[ch] * y
+    out = np.empty((n_samples, nch))
+    orders = np.array([len(d[0]) for d in designs])
+    lfilter_columns(b, a, orders, w, zi, np.array([d[3] for d in designs]), sigma.astype(float), out)
     return out
 
 
