@@ -182,3 +182,21 @@ def test_paper_zero_rates_drift(sea):
     for j, col in enumerate((3, 4, 5)):
         _, slope = fit(tr[:, 0], tr[:, col], w[j])
         assert abs(slope) < 1e-2 * abs(expected[j])
+
+
+@pytest.mark.parametrize("name", ["rpc", "mc-sea-ss5-d2"])
+def test_ship_ratios_are_the_quotients_of_the_run_s_own_fields(name):
+    """Eq. (6)'s constant quotients travel in the truth record (derived once, not per RK4
+    stage): in every realised run, uncertainty drawn, they are the quotients of that run's
+    own Table 1 fields, bit for bit (a draw or a setting that changed a field after the
+    derivation would fail here)."""
+    from shipland.sim.realize import realize_run
+    from shipland.sim.records import SHIP_RATIOS
+
+    sc = load_scenario(name, ["ship.m_22=1.7e6"])
+    for run in range(3):
+        pt = realize_run(sc, run).pt
+        for field, (num, den) in SHIP_RATIOS.items():
+            top = pt[num[0]] - pt[num[1]] if isinstance(num, tuple) else pt[num]
+            assert pt[field] == top / pt[den], field
+        assert pt["m22_m11"] == np.float64(1.7e6) / pt["m_11"]

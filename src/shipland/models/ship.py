@@ -118,9 +118,9 @@ def surge_sway_yaw(x2, i0, p, d):
     and the ship disturbances d (:func:`ship_disturbance`), for both ship models."""
     u2, v2, r2 = x2[i0 + 6], x2[i0 + 7], x2[i0 + 11]
     return (
-        (p.m_22 / p.m_11) * v2 * r2 - (p.d_11 / p.m_11) * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
-        -(p.m_11 / p.m_22) * u2 * r2 - (p.d_22 / p.m_22) * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
-        ((p.m_11 - p.m_22) / p.m_33) * u2 * v2 - (p.d_33 / p.m_33) * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
+        p.m22_m11 * v2 * r2 - p.d11_m11 * u2 + (p.T_x + d[0]) / p.m_11,  # Eq. (6)
+        -p.m11_m22 * u2 * r2 - p.d22_m22 * v2 + (p.T_y + d[1]) / p.m_22,  # Eq. (6)
+        p.m11_m22_m33 * u2 * v2 - p.d33_m33 * r2 + (p.T_z + d[5]) / p.m_33,  # Eq. (6)
     )
 
 

@@ -36,9 +36,32 @@ SHIP_FIELDS = tuple(
     if f.type is float and f.name != "disturbance_omega"
 )
 
+#: the constant quotients of Table 1's fields in Eq. (6) (``models.ship.surge_sway_yaw``), as
+#: (field, numerator, denominator): derived once per record (:func:`ship_ratios`), not at
+#: each of the four RK4 stages (the same quotients, bit for bit)
+SHIP_RATIOS = {
+    "m22_m11": ("m_22", "m_11"),
+    "d11_m11": ("d_11", "m_11"),
+    "m11_m22": ("m_11", "m_22"),
+    "d22_m22": ("d_22", "m_22"),
+    "m11_m22_m33": (("m_11", "m_22"), "m_33"),  # (m_11 - m_22) / m_33
+    "d33_m33": ("d_33", "m_33"),
+}
+
+
+def ship_ratios(r):
+    """Set the :data:`SHIP_RATIOS` fields of the truth record ``r`` from its Table 1 fields;
+    call it after any change to them (``pack_truth`` does; the uncertainty draws of
+    ``sim.realize`` change none of them)."""
+    for name, (num, den) in SHIP_RATIOS.items():
+        top = r[num[0]] - r[num[1]] if isinstance(num, tuple) else r[num]
+        r[name] = top / r[den]
+
+
 _TRUTH = (
     [(n, F8) for n in HELI_FIELDS]
     + [(n, F8) for n in SHIP_FIELDS]
+    + [(n, F8) for n in SHIP_RATIOS]  # constant quotients of Eq. (6) (ship_ratios)
     + [(f"{q}_{i}", F8) for q in ("zeta", "vartheta", "varrho") for i in (1, 2, 3)]
     + [("ship_model", I8), ("knot_dt", F8)]  # paper / spectral; knot spacing of the sea table
     + [(f"r_spot_{a}", F8) for a in "xyz"]  # landing spot from the ship's CG (ship frame)
@@ -264,6 +287,7 @@ def pack_truth(sc, varrho=(0.0, 0.0, 0.0), ship_phases=(0.0,) * 6):
     r["r_spot_x"], r["r_spot_y"], r["r_spot_z"] = lever_arm(sc)
     if s.model == "spectral" and s.spectral.speed is not None:
         r["T_x"] = s.d_11 * s.spectral.speed  # steady surge = the encounter speed
+    ship_ratios(r)
     r["wind_base"] = w.steady
     r["wind_c1"], r["wind_c2"], r["wind_c3"] = w.cosine
     r["wind_omega"] = w.omega
