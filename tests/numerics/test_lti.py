@@ -46,21 +46,26 @@ def test_simulation_does_not_import_scipy_signal():
 
 def test_columns_filter_each_column_as_on_its_own():
     """``lfilter_columns`` (the turbulence channels in one pass) gives each column exactly
-    what scipy's lfilter gives it alone, for filters of different orders, with the input and
-    output gains applied as separate products."""
+    what scipy's lfilter gives it alone, for filters of every order it has a path for (the
+    shaping filters' orders 2 and 3 with the state in locals, orders 1 and 4 in memory),
+    with the input and output gains applied as separate products."""
     designs = [ss2tf(*c2d_zoh(*tf2ss(*shaping_filter(f, 1.0, L, 10.0)), 0.01)) for f, L in (("x", 23.0), ("j", 3.0))]
+    designs += [
+        (np.array([0.3, 0.2]), np.array([1.0, -0.5])),
+        (np.array([0.1, 0.2, 0.1, 0.05, 0.02]), np.poly([0.5, -0.4, 0.3, 0.2])),
+    ]
     rng = np.random.default_rng(2)
-    x = rng.standard_normal((300, 2))
-    g_in, g_out = np.array([0.7, 1.3]), np.array([2.0, 0.3])
-    b, a, zi = np.zeros((2, 4)), np.zeros((2, 4)), np.zeros((2, 3))
+    x = rng.standard_normal((300, 4))
+    g_in, g_out = np.array([0.7, 1.3, 1.1, 0.9]), np.array([2.0, 0.3, 1.5, 0.8])
+    b, a, zi = np.zeros((4, 5)), np.zeros((4, 5)), np.zeros((4, 4))
     n = np.array([len(bc) for bc, _ in designs])
-    assert list(n) == [3, 4]  # orders 2 and 3: the shorter row's tail is unused
+    assert list(n) == [3, 4, 2, 5]
     zs = [rng.standard_normal(k - 1) for k in n]
     for c, ((bc, ac), z) in enumerate(zip(designs, zs)):
         b[c, : n[c]], a[c, : n[c]], zi[c, : n[c] - 1] = bc, ac, z
-    b[0, 3] = a[0, 3] = zi[0, 2] = np.nan  # never read
+        b[c, n[c] :] = a[c, n[c] :] = zi[c, n[c] - 1 :] = np.nan  # never read
     y = np.empty_like(x)
     lfilter_columns(b, a, n, x, zi, g_in, g_out, y)
     for c, ((bc, ac), z) in enumerate(zip(designs, zs)):
         ref = scipy.signal.lfilter(bc, ac, g_in[c] * x[:, c], zi=z)[0]
-        assert np.array_equal(y[:, c], g_out[c] * ref)
+        assert np.array_equal(y[:, c], g_out[c] * ref), c

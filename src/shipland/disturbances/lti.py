@@ -70,18 +70,38 @@ def lfilter_tdf2(b, a, x, zi):
 @numba.njit(**KERNEL)
 def lfilter_columns(b, a, n, x, zi, gain_in, gain_out, y):
     """y[:, c] = gain_out[c] filter(b[c], a[c], gain_in[c] x[:, c]) for each column c of
-    x (time-major, as drawn), one pass over the rows: the recursion of scipy.signal.lfilter
-    (transposed direct form II, a[c, 0] == 1) of order n[c] - 1, from the initial state
-    zi[c, :n[c] - 1]; rows b[c], a[c] hold n[c] coefficients (the rest unused). The same
-    operations, in the same order, as a filter of each column on its own (a gain of 1.0 is
-    exact)."""
-    z = zi.copy()
-    for k in range(x.shape[0]):
-        for c in range(x.shape[1]):
-            m = n[c]
-            xk = gain_in[c] * x[k, c]
-            yk = z[c, 0] + b[c, 0] * xk
-            for i in range(m - 2):
-                z[c, i] = z[c, i + 1] + xk * b[c, i + 1] - yk * a[c, i + 1]
-            z[c, m - 2] = xk * b[c, m - 1] - yk * a[c, m - 1]
-            y[k, c] = gain_out[c] * yk
+    x (time-major, as drawn): the recursion of scipy.signal.lfilter (transposed direct form
+    II, a[c, 0] == 1) of order n[c] - 1, from the initial state zi[c, :n[c] - 1]; rows
+    b[c], a[c] hold n[c] coefficients (the rest unused). The same operations, in the same
+    order, as scipy's filter of each column on its own (a gain of 1.0 is exact). Orders 2
+    and 3 (the turbulence forms) keep the state in locals (4x as fast as in memory)."""
+    for c in range(x.shape[1]):
+        m, gi, go = n[c], gain_in[c], gain_out[c]
+        if m == 3:
+            b0, b1, b2, a1, a2 = b[c, 0], b[c, 1], b[c, 2], a[c, 1], a[c, 2]
+            z0, z1 = zi[c, 0], zi[c, 1]
+            for k in range(x.shape[0]):
+                xk = gi * x[k, c]
+                yk = z0 + b0 * xk
+                z0 = z1 + xk * b1 - yk * a1
+                z1 = xk * b2 - yk * a2
+                y[k, c] = go * yk
+        elif m == 4:
+            b0, b1, b2, b3, a1, a2, a3 = b[c, 0], b[c, 1], b[c, 2], b[c, 3], a[c, 1], a[c, 2], a[c, 3]
+            z0, z1, z2 = zi[c, 0], zi[c, 1], zi[c, 2]
+            for k in range(x.shape[0]):
+                xk = gi * x[k, c]
+                yk = z0 + b0 * xk
+                z0 = z1 + xk * b1 - yk * a1
+                z1 = z2 + xk * b2 - yk * a2
+                z2 = xk * b3 - yk * a3
+                y[k, c] = go * yk
+        else:  # any order: the state in memory
+            z = zi[c, : m - 1].copy()
+            for k in range(x.shape[0]):
+                xk = gi * x[k, c]
+                yk = z[0] + b[c, 0] * xk
+                for i in range(m - 2):
+                    z[i] = z[i + 1] + xk * b[c, i + 1] - yk * a[c, i + 1]
+                z[m - 2] = xk * b[c, m - 1] - yk * a[c, m - 1]
+                y[k, c] = go * yk

@@ -461,10 +461,7 @@ class ShipMotion:
         iw = 1j * self.omega_e
         coefs = [c * iw**k for k in derivs]
         for s in range(0, t.size, chunk):
-            x = np.multiply.outer(t[s : s + chunk], self.omega_e)
-            e = np.empty(x.shape, dtype=complex)  # exp(i x), (m_t, n): cos and sin, not the
-            np.cos(x, out=e.real)  # complex exponential (1.6x as fast; the same numbers where
-            np.sin(x, out=e.imag)  # numpy's cos/sin are the C library's, as glibc's cexp)
+            e = np.exp(1j * np.multiply.outer(t[s : s + chunk], self.omega_e))  # (m_t, n)
             for j, cc in enumerate(coefs):
                 out[j, :, s : s + chunk] = (e @ cc.T).real.T
         return out
