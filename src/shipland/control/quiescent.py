@@ -65,21 +65,27 @@ def deck_prewarm(c, p, record):
     c[C_Q_COUNT] = record.shape[0] * p.pred_every  # a whole number of predictor samples
 
 
-@numba.njit(**STEP)
+@numba.njit(**INLINE)
 def deck_sample(c, y, p):
     """Every ``p.pred_every`` controller samples: feed the deck-motion predictor
     (``control.deck_predictor``, AR/RLS) the measured landing-spot heave velocity
     [R_t2 (V_2 + Omega_2 x r)]_z, deck roll phi_2 and pitch theta_2 (ship states of y only),
     forecast ``q_n_window`` samples and evaluate the landing window over them
-    (C_Q_FRESH, C_Q_OK; the window stays in the predictor's block). Nothing is declared before ``pred_warmup`` samples."""
-    order, off, S, nb = p.pred_order, p.pred_offset, p.pred_stride, p.pred_buf
-    st = c[off : off + 3 * S].reshape((3, S))
-    if c[C_Q_COUNT] == 0.0:
-        _predictor_init(st, p)
+    (C_Q_FRESH, C_Q_OK; the window stays in the predictor's block). Nothing is declared before ``pred_warmup`` samples.
+    The count is inlined into the controller's step; the predictor sample is a call."""
     n = c[C_Q_COUNT]
     c[C_Q_COUNT] = n + 1.0
-    if int(n) % p.pred_every != 0:  # n counts samples (a whole number): integer arithmetic
-        return
+    if int(n) % p.pred_every == 0:  # n counts samples (a whole number): integer arithmetic
+        _predictor_sample(c, y, p, n == 0.0)
+
+
+@numba.njit(**STEP)
+def _predictor_sample(c, y, p, first):
+    """One sample of :func:`deck_sample` (``first``: the run's first, the predictor still unset)."""
+    order, off, S, nb = p.pred_order, p.pred_offset, p.pred_stride, p.pred_buf
+    st = c[off : off + 3 * S].reshape((3, S))
+    if first:
+        _predictor_init(st, p)
     eta2 = vec3(y, 15)
     w = cross(vec3(y, 21), (p.r_spot_x, p.r_spot_y, p.r_spot_z))
     R = R_t(eta2)
