@@ -16,6 +16,13 @@ is defined; ``import shipland`` alone does nothing of the kind.
   scenario's switches (``core.switches``) computed other last bits than the generic one;
   without them every specialisation is bit for bit the generic kernel
   (docs/performance.md, "Issue 21, fourth round").
+* ``LINKED``: a step kernel compiled once (and cached) as its own function, which LLVM
+  inlines into each caller when the caller's module links it (numba's ``forceinline``: the
+  LLVM ``alwaysinline`` attribute; no second numba compilation, unlike ``INLINE``). For the
+  loop's per-step calls (``advance``, ``sample``, the RK4 step and ``plant_rhs``): a call
+  passes every array of its bundles by value (7-13 words each, ~560 words a step), ~12 % of
+  a run (docs/performance.md, "Issue 21, eighth round"). ``KERNEL`` sets
+  ``forceinline=False`` explicitly, since numba's callees inherit the flag when it is unset.
 
 ``specialise`` binds one source to its compiled callees (RK4 to a right-hand side, the run
 loop to a controller); ``specialise_tree`` compiles a kernel with its compile-time switches
@@ -33,10 +40,11 @@ from numba.core.registry import CPUDispatcher as Dispatcher
 
 from shipland.core.simd import SIMD
 
-KERNEL = dict(cache=True, nogil=True, error_model="numpy")
+KERNEL = dict(cache=True, nogil=True, error_model="numpy", forceinline=False)
 INLINE = dict(KERNEL, inline="always")
 STEP = dict(KERNEL, _nrt=False)
 FAST = dict(STEP)
+LINKED = dict(STEP, forceinline=True)
 
 #: packages whose source the compiled kernels are built from (the cache key)
 KERNEL_PACKAGES = ("core", "models", "disturbances", "control", "sim")

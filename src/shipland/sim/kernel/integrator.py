@@ -4,7 +4,7 @@ stage times; one source, bound to its right-hand side by ``core.jit.specialise``
 import numba
 import numpy as np
 
-from shipland.core.jit import FAST, specialise
+from shipland.core.jit import LINKED, specialise
 from shipland.sim.kernel.plant import plant_rhs
 
 
@@ -45,4 +45,4 @@ def make_rk4(f):
 
 
 #: the truth plant's RK4 step: ``rk4_plant(t, x, u, w0, wm, w1, pt, h, n, out, k1..k4, xs)``
-rk4_plant = numba.njit(**FAST)(specialise(_rk4_step, f=plant_rhs))
+rk4_plant = numba.njit(**LINKED)(specialise(_rk4_step, f=plant_rhs))

@@ -26,7 +26,7 @@ import numba
 import numpy as np
 
 from shipland.control.mission import builtin_control
-from shipland.core.jit import INLINE, KERNEL, STEP, specialise, specialise_tree
+from shipland.core.jit import INLINE, KERNEL, LINKED, STEP, specialise, specialise_tree
 from shipland.core.switches import ACTUATOR, GENERIC, NAMES, WAVE_OFF, key
 from shipland.core.layout import (
     CONTROL_OUT_DTYPE,
@@ -206,7 +206,7 @@ def log_row(row, t, x, w, pt, out, run, work):
     log_diagnostics(row, out, run.u, pt)
 
 
-@numba.njit(**STEP)
+@numba.njit(**LINKED)
 def advance(clk, k0, n, inp, run, work):
     """Steps k0 .. k0+n-1 of a run with the inputs ``run.u`` held (ZOH).
 

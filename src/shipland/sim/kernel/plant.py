@@ -20,7 +20,7 @@ skipped by one test each when absent.
 import numba
 import numpy as np
 
-from shipland.core.jit import FAST, INLINE, KERNEL, STEP
+from shipland.core.jit import INLINE, KERNEL, LINKED
 from shipland.core.switches import ACTUATOR, AERO, FAULTS, SPECTRAL_SEA
 from shipland.core.layout import (
     EVENT_DIVERGED,
@@ -74,7 +74,7 @@ def plant_input(x, u, p):
     return (u[0], u[1], u[2], u[3], u[4], u[5], u[6], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-@numba.njit(**FAST)
+@numba.njit(**LINKED)
 def plant_rhs(t, x, u, w, p, out):
     """Truth plant: helicopter (Eq. 3), ship (Eqs. 5, 6) and actuators; x (28), u (13:
     :func:`plant_input`), w (``layout.N_EXO``).
@@ -87,8 +87,9 @@ def plant_rhs(t, x, u, w, p, out):
     x[24:28] when the actuator model is on) scaled by the run's thrust efficiencies.
     out[24:28] is written only with the actuator model on (:func:`n_state`).
 
-    A called function, not inlined: the four RK4 stages call one copy of it (inlined into
-    each it was a third of the first compilation; bit for bit the same results).
+    Compiled once as its own function (inlined into the four RK4 stages at numba's level it
+    was a third of the first compilation) and inlined there by LLVM (``core.jit.LINKED``:
+    no call passes its arrays; bit for bit the same results).
     """
     ur = rotor_inputs(x, u, p)
     if held_rotors(p):  # the rotor wrench of the held inputs, computed once per step (plant_input)
@@ -307,7 +308,7 @@ def measure(t, x, p, noise, k_ctrl, y, sea):
     relative_state(y, y, Y_REL, spot(p))  # reads y[:N_BODY], writes y[Y_REL:Y_REL + 12]
 
 
-@numba.njit(**STEP)
+@numba.njit(**LINKED)
 def sample(t, x, pt, inp, k_ctrl, ybuf, y):
     """The controller's sample at t: the measurement (:func:`measure`, with the run's noise
     and sea of ``inp``) delayed by ``pt.delay_steps`` control samples (ring buffer ``ybuf``
