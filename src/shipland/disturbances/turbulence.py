@@ -307,7 +307,8 @@ def _realize(rng, duration, rate_hz, sigma, L, V_wind, normalization, forms):
     designs = [_channel_design(f, float(l), float(V_wind), float(rate_hz), normalization) for f, l in zip(forms, L)]
     z0 = rng.standard_normal(sum(_ORDER[f] for f in forms))
     w = rng.standard_normal((n_samples, nch))
-    m = max(len(d[0]) for d in designs)
+    orders = np.array([len(d[0]) for d in designs])  # coefficients per channel (filter order + 1)
+    m = int(orders.max())
     b, a, zi = np.zeros((nch, m)), np.zeros((nch, m)), np.zeros((nch, m - 1))
     i0 = 0
     for ch, (bc, ac, s, _) in enumerate(designs):
@@ -316,7 +317,6 @@ def _realize(rng, duration, rate_hz, sigma, L, V_wind, normalization, forms):
         zi[ch, :n] = s @ z0[i0 : i0 + n]
         i0 += n
     out = np.empty((n_samples, nch))
-    orders = np.array([len(d[0]) for d in designs])
     lfilter_columns(b, a, orders, w, zi, np.array([d[3] for d in designs]), sigma.astype(float), out)
     return out
 
