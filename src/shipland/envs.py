@@ -20,6 +20,7 @@ autoreset.
 
 from collections import namedtuple
 from concurrent.futures import ThreadPoolExecutor
+import time
 
 import numba
 import numpy as np
@@ -34,7 +35,7 @@ from shipland.config.scenario import load_scenario
 from shipland.control.cascade import apply_limits
 from shipland.core import layout as L
 from shipland.core.cores import available_cores, is_core_count
-from shipland.core.jit import KERNEL
+from shipland.core.jit import KERNEL, STEP
 from shipland.models.helicopter import allocate, tau_gamma_of
 from shipland.models.relative import relative_state
 from shipland.sim.kernel.loop import (
@@ -77,7 +78,7 @@ def _norm3(a, b, c):
     return np.sqrt(a * a + b * b + c * c)
 
 
-@numba.njit(**KERNEL)
+@numba.njit(**STEP)
 def env_steps(clk, pn, mode, A, lo, hi, e, active, target, weights, work, out, no_log, n_log, i0, i1):
     """One env step of every active environment i in [i0, i1) (``active[i]``), in one compiled call: the
     action A[i] (4) as rotor inputs (``mode``: 0 wrench through the nominal allocation and
@@ -398,9 +399,9 @@ class _Core:
         self.clock = Clock(0.0, h, self.n_steps, self.n_sub, 0)
         # blocks of environments step in parallel, one thread and one scratch bundle each
         self.threads = max(1, min(threads, n))
-        self._bounds = [n * b // self.threads for b in range(self.threads + 1)]
         self._works = [new_work(0) for _ in range(self.threads)]
         self._pool = ThreadPoolExecutor(self.threads - 1) if self.threads > 1 else None
+        self._cost = [0.0, 0.0]  # seconds per env step and per episode load, as last measured
         self.active = np.ones(n, dtype=np.bool_)
         self._no_log, self._n_log = np.zeros((0, L.N_LOG)), np.zeros(1, dtype=np.int64)
         self._mode = MODE[action]
@@ -438,19 +439,22 @@ class _Core:
         return self.obs(i), dict(zip(DRAW_NAMES, map(float, draws)))
 
     def step(self, actions, active=None, starts=()):
-        """One env step of the active environments (all by default) with ``actions`` (n, 4);
-        first, ``starts`` ((i, run, root_seed), inactive environments) start new episodes
-        (:meth:`load`), each in the thread of its block, beside the other blocks' steps."""
+        """One env step of the active environments (all by default) with ``actions`` (n, 4).
+        ``starts`` ((i, run, root_seed), inactive environments) start new episodes
+        (:meth:`load`).
+
+        Blocks of environments step in the pool's threads while the calling thread loads the
+        new episodes, then steps a block of its own (:meth:`_own`): an inactive environment
+        is not read in this step and the compiled step releases the GIL, so the Python of the
+        loads runs beside the other blocks. The blocks do not change the episodes."""
         a = np.ascontiguousarray(actions, dtype=float)
         if not np.all(np.isfinite(a)):
             raise ValueError(f"non-finite action {a if self.n == 1 else 'in the batch'}")
         active = self.active if active is None else active
-        weights, b = np.array(self.weights), self._bounds
+        weights = np.array(self.weights)
 
-        def block(j):
-            for i, run, root_seed in starts:
-                if b[j] <= i < b[j + 1]:
-                    self.load(i, run, root_seed)
+        def block(j, i0, i1):
+            t = time.perf_counter()
             env_steps(
                 self.clock,
                 self.nominal,
@@ -466,18 +470,38 @@ class _Core:
                 self.out,
                 self._no_log,
                 self._n_log,
-                b[j],
-                b[j + 1],
+                i0,
+                i1,
             )
+            return time.perf_counter() - t
 
         if self._pool is None:  # one thread, or closed
-            for j in range(self.threads):
-                block(j)
+            for s in starts:
+                self.load(*s)
+            block(0, 0, self.n)
             return
-        rest = [self._pool.submit(block, j) for j in range(1, self.threads)]
-        block(0)  # in the calling thread
-        for f in rest:
-            f.result()
+        m, k = self._own(len(starts)), self.threads
+        b = [m + (self.n - m) * j // (k - 1) for j in range(k)]
+        rest = [self._pool.submit(block, j, b[j - 1], b[j]) for j in range(1, k)]
+        t = time.perf_counter()
+        try:
+            for s in starts:
+                self.load(*s)
+            t = time.perf_counter() - t
+            block(0, 0, m)
+        finally:
+            spent = sum(f.result() for f in rest)
+        self._cost = [spent / max(self.n - m, 1), t / len(starts) if starts else self._cost[1]]
+
+    def _own(self, loads):
+        """How many environments the calling thread steps after its ``loads`` episode loads:
+        its share of the work (the loads counted as env steps at the last measured costs),
+        so that every thread ends at about the same time."""
+        per_step, per_load = self._cost
+        if per_step <= 0.0:
+            return self.n // self.threads
+        work = self.n + loads * per_load / per_step
+        return int(min(max(work / self.threads - loads * per_load / per_step, 0.0), self.n))
 
     def close(self):
         """Stop the block threads (a later :meth:`step` runs every block in the caller)."""

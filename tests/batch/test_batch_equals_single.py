@@ -81,3 +81,16 @@ def test_runs_subset_and_order(sc, batch):
 def test_root_seed_changes_runs(sc, batch):
     other = simulate(sc, runs=[0], root_seed=sc.sim.seed + 1, threads=1)
     assert np.max(np.abs(other.logs[0, -1] - batch.logs[0, -1])) > 1e-6
+
+
+@pytest.mark.parametrize("run, root_seed", [(0, 0), (3, 2024), (17, 2**40 + 5)])
+def test_streams_are_the_children_of_the_run_s_seed(run, root_seed):
+    """Stream k of run i is child k of ``SeedSequence(S, spawn_key=(i,))``, as the docs
+    state, though ``realize.stream`` makes it without spawning the others."""
+    from shipland.sim.realize import N_STREAMS, run_seed, stream
+
+    children = run_seed(root_seed, run).spawn(N_STREAMS)
+    for k in range(N_STREAMS):
+        want = np.random.default_rng(children[k]).standard_normal(8)
+        np.testing.assert_array_equal(stream(run, root_seed, k).standard_normal(8), want)
+    assert not np.array_equal(stream(run, root_seed, 0).standard_normal(8), stream(run, root_seed, 1).standard_normal(8))

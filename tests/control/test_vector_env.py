@@ -31,10 +31,12 @@ def test_each_env_is_the_single_env_bit_for_bit(threads):
     if threads > available_cores():
         pytest.skip("one core: no second thread")
     venv = ShipLandingVectorEnv(3, "rpc", SETS, threads=threads)
-    assert venv._core.threads == threads and venv._core._bounds == ([0, 3] if threads == 1 else [0, 1, 3])
+    assert venv._core.threads == threads
     obs, info = venv.reset(options={"root_seed": 5})
     assert obs.shape == (3, 12) and obs.dtype == np.float32 and list(info["run"]) == [0, 1, 2]
     traj = [obs]
+    own = iter([0, 3, 1, 2])  # the calling thread's block: none, all, then a part (_Core._own)
+    venv._core._own = lambda loads: next(own)
     for _ in range(4):
         obs, rew, term, trunc, info = venv.step(hover(venv, 3))
         traj.append(obs)
@@ -98,3 +100,14 @@ def test_make_vec_and_spaces():
     obs, _ = venv.reset(seed=3)
     assert venv.observation_space.contains(obs)
     venv.close()
+
+
+def test_the_calling_thread_s_block_balances_its_loads():
+    """_Core._own: the calling thread loads the new episodes, then steps a block sized so that
+    every thread has the same work at the last measured costs (an even split before any)."""
+    if available_cores() < 2:
+        pytest.skip("one core: no second thread")
+    core = ShipLandingVectorEnv(10, "rpc", SETS, threads=2)._core
+    assert core._own(4) == 5  # nothing measured yet
+    core._cost = [1.0, 3.0]  # s per env step, per load
+    assert (core._own(0), core._own(2), core._own(3), core._own(9)) == (5, 2, 0, 0)

@@ -55,8 +55,12 @@ def run_seed(root_seed, run):
     return np.random.SeedSequence(int(root_seed), spawn_key=(int(run),))
 
 
-def _streams(run, root_seed):
-    return [np.random.default_rng(s) for s in run_seed(root_seed, run).spawn(N_STREAMS)]
+def stream(run, root_seed, k):
+    """Random stream k (``STREAM_*``) of run ``run``: the generator of child k of
+    :func:`run_seed`, ``run_seed(root_seed, run).spawn(N_STREAMS)[k]``, made directly
+    (that child is ``SeedSequence(root_seed, spawn_key=(run, k))``): a run makes only the
+    streams it draws from."""
+    return np.random.default_rng(np.random.SeedSequence(int(root_seed), spawn_key=(int(run), int(k))))
 
 
 def _motion(sc, rng):
@@ -82,7 +86,7 @@ def ship_motion(sc, run, root_seed=None):
     if sc.ship.model != "spectral":
         raise ValueError(f"ship.model = {sc.ship.model!r}: only the spectral ship has a wave motion")
     root_seed = sc.sim.seed if root_seed is None else root_seed
-    return _motion(sc, _streams(run, root_seed)[STREAM_SEA])
+    return _motion(sc, stream(run, root_seed, STREAM_SEA))
 
 
 def deck_samples(sc, motion, t):
@@ -148,18 +152,17 @@ def realize_run(sc, run, root_seed=None, base=None, *, lazy_sea=False, record=Fa
     (0, 3).
     """
     root_seed = sc.sim.seed if root_seed is None else root_seed
-    streams = _streams(run, root_seed)
     varrho = (
-        streams[STREAM_WAVES].uniform(0.0, 2 * np.pi, 3)
+        stream(run, root_seed, STREAM_WAVES).uniform(0.0, 2 * np.pi, 3)
         if sc.ship.random_phases
         else np.array(sc.ship.phases, dtype=float)
     )
-    ship_phases = streams[STREAM_SHIP].uniform(0.0, 2 * np.pi, 6)
+    ship_phases = stream(run, root_seed, STREAM_SHIP).uniform(0.0, 2 * np.pi, 6)
     pt = (pack_truth(sc) if base is None else base).copy()
     set_phases(pt, varrho, ship_phases)
     x0 = to_state(sc, varrho)[0]
     if sc.ship.model == "spectral":
-        motion = _motion(sc, streams[STREAM_SEA])
+        motion = _motion(sc, stream(run, root_seed, STREAM_SEA))
         disp, rates = motion.initial_conditions()
         x0[12:24] = spectral_initial_state(x0[12:24], disp, rates)
         knots, coef = (
@@ -171,7 +174,7 @@ def realize_run(sc, run, root_seed=None, base=None, *, lazy_sea=False, record=Fa
     else:
         knots, coef, rec = np.zeros((0, 6)), np.zeros((0, 0)), np.zeros((0, 3))
     d = sc.dispersion
-    g = streams[STREAM_DISPERSION]
+    g = stream(run, root_seed, STREAM_DISPERSION)
     x0[0:3] += g.normal(0.0, 1.0, 3) * d.initial_position_std
     x0[3:6] += g.normal(0.0, 1.0, 3) * d.initial_velocity_std
     x0[6:9] += g.normal(0.0, 1.0, 3) * d.initial_attitude_std
@@ -191,7 +194,7 @@ def realize_run(sc, run, root_seed=None, base=None, *, lazy_sea=False, record=Fa
     if tu.enabled and any(tu.sigma):
         scale = np.array([tu.translational_scale] * 3 + [tu.rotational_scale] * 3)
         turb = turbulence_realization(
-            streams[STREAM_TURBULENCE],
+            stream(run, root_seed, STREAM_TURBULENCE),
             sc.sim.duration,
             tu.rate_hz,
             np.array(tu.sigma) * scale,
@@ -204,7 +207,7 @@ def realize_run(sc, run, root_seed=None, base=None, *, lazy_sea=False, record=Fa
     if nz.position_std > 0 or nz.velocity_std > 0 or nz.attitude_std > 0 or nz.rate_std > 0:
         n = int(round(sc.sim.duration * sc.sim.control_rate_hz)) + 2
         std = np.repeat([nz.position_std, nz.velocity_std, nz.attitude_std], 3)
-        gn = streams[STREAM_NOISE]
+        gn = stream(run, root_seed, STREAM_NOISE)
         noise = np.zeros((n, 12))
         noise[:, :9] = gn.standard_normal((n, 9)) * std
         noise[:, 9:] = gn.standard_normal((n, 3)) * nz.rate_std  # drawn after: the first 9 keep
@@ -234,7 +237,7 @@ def realize_air(sc, run, root_seed=None):
     S, az = wind_over_deck_of(sc)
     psi2 = initial_attitudes(sc.initial)[1][2]
     return air_table(
-        _streams(run, root_seed)[STREAM_AIR],
+        stream(run, root_seed, STREAM_AIR),
         sc.sim.duration,
         sc.turbulence.rate_hz,
         S,
