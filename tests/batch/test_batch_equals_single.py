@@ -93,4 +93,6 @@ def test_streams_are_the_children_of_the_run_s_seed(run, root_seed):
     for k in range(N_STREAMS):
         want = np.random.default_rng(children[k]).standard_normal(8)
         np.testing.assert_array_equal(stream(run, root_seed, k).standard_normal(8), want)
-    assert not np.array_equal(stream(run, root_seed, 0).standard_normal(8), stream(run, root_seed, 1).standard_normal(8))
+    assert not np.array_equal(
+        stream(run, root_seed, 0).standard_normal(8), stream(run, root_seed, 1).standard_normal(8)
+    )
