@@ -61,3 +61,19 @@ def test_a_run_is_its_draws_whatever_the_batch():
     b = simulate(sc, runs=[3, 5], root_seed=11, log=False).draws[1]
     np.testing.assert_array_equal(a, b)
     assert np.all(np.abs(a[1:4] - 1) <= 0.15) and np.ptp(a[1:4]) > 0
+
+
+def test_a_run_s_truth_record_is_a_copy_of_the_scenario_s():
+    """realize copies the scenario's truth record byte for byte (records.copy_record) and the
+    run's draws change the copy only."""
+    from shipland.sim.records import copy_record, pack_truth
+
+    sc = load_scenario("mc-landing", ["dispersion.mass_pct=10"])
+    base = pack_truth(sc)
+    before = base.tobytes()
+    c = copy_record(base)
+    assert isinstance(c, np.record) and c.dtype == base.dtype and c.tobytes() == before and c.m == base.m
+    c["m"] *= 2.0
+    assert base.tobytes() == before and c.m == 2.0 * base.m
+    pt = realize(sc, 1, base=base)[0]
+    assert base.tobytes() == before and pt.m != base.m and pt.I_x == base.I_x

@@ -22,7 +22,7 @@ from shipland.disturbances import sea
 from shipland.disturbances.turbulence import turbulence_realization
 from shipland.models.ship import spectral_initial_state
 from shipland.sim.initial import to_state
-from shipland.sim.records import pack_truth, set_phases
+from shipland.sim.records import copy_record, pack_truth, set_phases
 
 # (spawning more children leaves the first ones unchanged: SeedSequence.spawn)
 STREAM_WAVES, STREAM_TURBULENCE, STREAM_NOISE, STREAM_DISPERSION, STREAM_SHIP, STREAM_SEA = range(6)
@@ -158,7 +158,7 @@ def realize_run(sc, run, root_seed=None, base=None, *, lazy_sea=False, record=Fa
         else np.array(sc.ship.phases, dtype=float)
     )
     ship_phases = stream(run, root_seed, STREAM_SHIP).uniform(0.0, 2 * np.pi, 6)
-    pt = (pack_truth(sc) if base is None else base).copy()
+    pt = copy_record(pack_truth(sc) if base is None else base)
     set_phases(pt, varrho, ship_phases)
     x0 = to_state(sc, varrho)[0]
     if sc.ship.model == "spectral":

@@ -259,6 +259,12 @@ def new_record(dtype, n=None):
     return a[0] if n is None else a
 
 
+def copy_record(r):
+    """A writable copy of the record ``r`` (:func:`new_record`'s kind), byte for byte
+    (``np.record.copy`` casts field by field: ~40 us for the truth record, per run)."""
+    return np.frombuffer(bytearray(r.tobytes()), dtype=r.dtype).view(np.recarray)[0]
+
+
 def set_phases(r, varrho, ship_phases):
     """The per-run phases of a truth record: waves varrho_1..3 and ship disturbances."""
     for i, ph in enumerate(varrho, start=1):
