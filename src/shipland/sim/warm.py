@@ -1,12 +1,13 @@
 """The kernels' first compilation, in a child process, into the on-disk cache.
 
-Why a child: with the FMA contraction of ``core.jit.FAST``, code that numba JIT-compiles
-and runs in one process differs in the last bit from the same kernel loaded from its
-cache (the backend fuses differently), and a sliding-mode loop amplifies that. So on a
-cold cache the kernels are compiled in a child process (``python -m shipland.sim.compile_child``),
-and every process, the caller included, loads the same cached code: results do not depend
-on which process compiled first (a resumed study, dask workers, the CLI and the library
-agree bit for bit).
+Why a child: on a cold cache the kernels are compiled in a child process (``python -m
+shipland.sim.compile_child``), and every process, the caller included, loads the same
+cached code, so results do not depend on which process compiled first (a resumed study,
+dask workers, the CLI and the library agree bit for bit). The child began when the step
+kernels used FMA contraction (issue 21, fourth round: then code JIT-compiled and run in one
+process differed in the last bit from the same kernel loaded from its cache); no kernel
+uses fastmath now (``core.jit.FAST``), and the child still splits the first compilation
+over two processes.
 
 The kernel modules (``sim.kernel``) know nothing of this; ``sim.simulate`` calls
 :func:`ensure_compiled` before it runs them; the child's entry point, which runs
