@@ -14,8 +14,8 @@ the same period, the trajectory is the one ``simulate`` computes, to rounding
 
 ``ShipLandingVectorEnv`` (``gymnasium.vector.VectorEnv``, also ``gymnasium.make_vec(
 "ShipLanding-v0", num_envs=N, vectorization_mode="vector_entry_point")``) steps N episodes in
-one compiled call (:func:`env_steps`, the one step both environments use), with next-step
-autoreset.
+one compiled call (``sim.kernel.env_step.env_steps``, the one step both environments use;
+sets of four episodes advance in SIMD lanes), with next-step autoreset.
 """
 
 from collections import namedtuple
@@ -32,22 +32,15 @@ except ImportError as e:  # pragma: no cover - exercised only without the extra
     raise ImportError("shipland.envs needs gymnasium, an optional extra: pip install 'shipland[rl]'") from e
 
 from shipland.config.scenario import load_scenario
-from shipland.control.cascade import apply_limits
 from shipland.core import layout as L
 from shipland.core.cores import available_cores, is_core_count
-from shipland.core.jit import KERNEL, STEP
-from shipland.models.helicopter import allocate, tau_gamma_of
-from shipland.models.relative import relative_state
-from shipland.sim.kernel.loop import (
-    Clock,
-    Inputs,
-    Run,
-    Work,
-    advance,
-    new_work,
-    record_touchdown,
-)
-from shipland.sim.kernel.plant import sample, spot, touched_down
+from shipland.core.jit import KERNEL
+from shipland.core.lanes import LANES, float_fields, pack_lane
+from shipland.models.helicopter import tau_gamma_of
+from shipland.sim.kernel.env_step import MODE, Envs, Steps, env_steps
+from shipland.sim.kernel.lanes import PER_RUN, new_lane_work
+from shipland.sim.kernel.loop import Clock, Inputs, new_work
+from shipland.sim.kernel.plant import sample
 from shipland.sim.realize import realize_air, realize_run, sea_table_shape, wake_grid
 from shipland.sim.records import pack_nominal, pack_truth
 from shipland.sim.result import touchdown_record, touchdown_safe
@@ -59,95 +52,6 @@ ACTIONS = ("wrench", "normalized", "rotor")
 @numba.njit(**KERNEL)
 def _tau_gamma(u, pn):
     return tau_gamma_of(u, pn)
-
-
-#: the state of N environments, one row each: truth records, turbulence, sea tables, noise,
-#: plant states, held inputs, controller-output records (touchdown arming), summaries (the
-#: touchdown record), measurements, delay buffers, integration steps done, env steps done; the
-#: aero wind's samples (one row each), the airwake grid (one for all: one scenario), the sea
-#: tables' coefficients and rows filled (the engine fills each table as its episode advances)
-Envs = namedtuple("Envs", "PT TURB SEA NOISE X U OUTS SUMM Y YBUF K J AIR WAKE SEA_COEF SEA_N")
-#: per-step results of N environments: relative state after the step (12), time, status,
-#: info code of a crash, reward before the bonus/penalty, whether the inputs were clipped
-Steps = namedtuple("Steps", "REL T STATUS INFO REWARD SAT")
-MODE = {"wrench": 0, "normalized": 1, "rotor": 2}
-
-
-@numba.njit(**KERNEL)
-def _norm3(a, b, c):
-    return np.sqrt(a * a + b * b + c * c)
-
-
-@numba.njit(**STEP)
-def env_steps(clk, pn, mode, A, lo, hi, e, active, target, weights, work, out, no_log, n_log, i0, i1):
-    """One env step of every active environment i in [i0, i1) (``active[i]``), in one compiled call: the
-    action A[i] (4) as rotor inputs (``mode``: 0 wrench through the nominal allocation and
-    limits, 1 the same normalised to [-1, 1] between ``lo`` and ``hi``, 2 rotor inputs as
-    given), held for ``clk.ctrl_every`` integration steps (``advance``), the event as a
-    status (touchdown recorded in e.SUMM[i]), the shaped reward of the elapsed time on the
-    true relative state, then the next observation (``sample``: noise, delay) into e.Y[i].
-    ``work`` is the scratch of the calling thread; results go to ``out`` (:class:`Steps`).
-    Environments share nothing but read-only inputs, so blocks of them step in parallel."""
-    h = clk.h
-    for i in range(i0, i1):
-        if not active[i]:
-            continue
-        u = e.U[i]
-        if mode == 2:
-            for j in range(4):
-                u[j] = A[i, j]
-            sat = False
-        else:
-            a = (A[i, 0], A[i, 1], A[i, 2], A[i, 3])
-            if mode == 1:
-                a = (
-                    lo[0] + (min(max(a[0], -1.0), 1.0) + 1.0) * 0.5 * (hi[0] - lo[0]),
-                    lo[1] + (min(max(a[1], -1.0), 1.0) + 1.0) * 0.5 * (hi[1] - lo[1]),
-                    lo[2] + (min(max(a[2], -1.0), 1.0) + 1.0) * 0.5 * (hi[2] - lo[2]),
-                    lo[3] + (min(max(a[3], -1.0), 1.0) + 1.0) * 0.5 * (hi[3] - lo[3]),
-                )
-            allocate(a[0], (a[1], a[2], a[3]), pn, u)
-            sat = apply_limits(u, pn)
-        pt, x, summ, rel = e.PT[i], e.X[i], e.SUMM[i], out.REL[i]
-        inp = Inputs(pt, e.TURB[i], e.SEA[i], e.NOISE[i], e.AIR[i], e.WAKE, e.SEA_COEF[i], e.SEA_N[i : i + 1])
-        run = Run(x, u, e.OUTS[i], summ, no_log, n_log)
-        w = Work(
-            work.x_n, work.k1, work.k2, work.k3, work.k4, work.xs, work.ua, work.rel, work.dtrue, e.Y[i], e.YBUF[i]
-        )
-        k0 = e.K[i]
-        ev, info, k, t_ev = advance(clk, k0, min(clk.ctrl_every, clk.n_steps + 1 - k0), inp, run, w)
-        e.K[i] = k
-        e.J[i] += 1
-        status = L.STATUS_RUNNING
-        if ev == L.EVENT_TOUCHDOWN:
-            status = L.STATUS_TOUCHDOWN
-        elif ev == L.EVENT_DIVERGED:
-            status = L.STATUS_DIVERGED
-        elif ev == L.EVENT_LEFT_ENVELOPE:
-            status = L.STATUS_LEFT_ENVELOPE
-        t = k * h if status == L.STATUS_RUNNING else t_ev
-        if status == L.STATUS_RUNNING and touched_down(x, pt, rel):  # the engine's next check
-            status = L.STATUS_TOUCHDOWN
-            record_touchdown(summ, t, x, rel, e.OUTS[i].phase)
-        elif status != L.STATUS_TOUCHDOWN:
-            relative_state(x, rel, 0, spot(pt))  # rel of the current state
-        else:
-            for j in range(12):
-                rel[j] = w.rel[j]
-            record_touchdown(summ, t, x, rel, e.OUTS[i].phase)
-        out.REWARD[i] = -(
-            (t - k0 * h)
-            * (
-                weights[0] * _norm3(rel[0] - target[0], rel[1] - target[1], rel[2] - target[2])
-                + weights[1] * _norm3(rel[3], rel[4], rel[5])
-                + weights[2] * _norm3(rel[6], rel[7], rel[8])
-            )
-        )
-        out.T[i] = t
-        out.STATUS[i] = status
-        out.INFO[i] = info
-        out.SAT[i] = sat
-        sample(t, x, pt, inp, e.J[i], e.YBUF[i], e.Y[i])
 
 
 def action_bounds(pn):
@@ -371,6 +275,15 @@ class _Core:
         # the tables of every episode of a scenario have one shape: realise run 0 to size them
         r = realize_run(sc, 0, sc.sim.seed, lazy_sea=True)
         air = realize_air(sc, 0, sc.sim.seed)
+        r.pt["delay_steps"] = self.delay  # the sensor delay in env steps
+        # the fields every episode's truth record shares (sets of LANES steps in lanes), and the
+        # float fields per lane: run 0's until an episode loads, so an empty lane computes on
+        # finite numbers
+        self._shared = np.frombuffer(bytearray(r.pt.tobytes()), dtype=r.pt.dtype)
+        lanes = np.zeros(((n + LANES - 1) // LANES, len(float_fields(r.pt.dtype)), LANES))
+        for lane in range(LANES):
+            pack_lane(lanes[0], lane, self._shared, self._shared)
+        lanes[:] = lanes[0]
         self.n = n
         self.e = Envs(
             np.zeros(n, dtype=r.pt.dtype).view(np.recarray),
@@ -389,7 +302,9 @@ class _Core:
             np.ascontiguousarray(wake_grid(sc)),
             np.zeros((n,) + r.sea_coef.shape),
             np.zeros(n, dtype=np.int64),
+            lanes,
         )
+        self._pt = self.e.PT.view(np.ndarray)  # the truth records as a plain array (pack_lane)
         self.out = Steps(
             np.zeros((n, 12)),
             np.zeros(n),
@@ -401,7 +316,7 @@ class _Core:
         self.clock = Clock(0.0, h, self.n_steps, self.n_sub, 0)
         # blocks of environments step in parallel, one thread and one scratch bundle each
         self.threads = max(1, min(threads, n))
-        self._works = [new_work(0) for _ in range(self.threads)]
+        self._works = [(new_work(0), new_lane_work()) for _ in range(self.threads)]
         self._pool = ThreadPoolExecutor(self.threads - 1) if self.threads > 1 else None
         self._cost = [0.0, 0.0]  # seconds per env step and per episode load, as last measured
         self.active = np.ones(n, dtype=np.bool_)
@@ -420,6 +335,7 @@ class _Core:
         pt, x0, turb, noise, draws, _, coef, _ = realize_run(self.scenario, run, root_seed, self._truth, lazy_sea=True)
         pt["delay_steps"] = self.delay  # the sensor delay in env steps
         e.PT[i], e.X[i], e.TURB[i], e.NOISE[i], e.SEA_COEF[i] = pt, x0, turb, noise, coef
+        pack_lane(e.LANE[i // LANES], i % LANES, self._pt[i : i + 1], self._shared, PER_RUN)
         e.SEA_N[i] = 0  # the engine computes the episode's knot table as it advances
         if e.AIR.shape[1]:
             e.AIR[i] = realize_air(self.scenario, run, root_seed)
@@ -468,7 +384,7 @@ class _Core:
                 active,
                 self.target,
                 weights,
-                self._works[j],
+                *self._works[j],
                 self.out,
                 self._no_log,
                 self._n_log,

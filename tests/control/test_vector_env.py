@@ -30,17 +30,20 @@ def test_bad_num_envs_is_refused(n):
 def test_each_env_is_the_single_env_bit_for_bit(threads):
     if threads > available_cores():
         pytest.skip("one core: no second thread")
-    venv = ShipLandingVectorEnv(3, "rpc", SETS, threads=threads)
+    n = 6  # a whole set of lanes (0-3) and a part of one (4, 5)
+    venv = ShipLandingVectorEnv(n, "rpc", SETS, threads=threads)
     assert venv._core.threads == threads
     obs, info = venv.reset(options={"root_seed": 5})
-    assert obs.shape == (3, 12) and obs.dtype == np.float32 and list(info["run"]) == [0, 1, 2]
+    assert obs.shape == (n, 12) and obs.dtype == np.float32 and list(info["run"]) == list(range(n))
     traj = [obs]
-    own = iter([0, 3, 1, 2])  # the calling thread's block: none, all, then a part (_Core._own)
+    # the calling thread's block (_Core._own): none, all, then parts that split sets of lanes
+    # so that some environments step alone (one active in a set's part), the others in lanes
+    own = iter([0, n, 1, 5])
     venv._core._own = lambda loads: next(own)
     for _ in range(4):
-        obs, rew, term, trunc, info = venv.step(hover(venv, 3))
+        obs, rew, term, trunc, info = venv.step(hover(venv, n))
         traj.append(obs)
-    for i in range(3):
+    for i in range(n):
         env = ShipLandingEnv("rpc", SETS)
         o, _ = env.reset(options={"run": i, "root_seed": 5})
         single = [o] + [env.step(hover(env))[0] for _ in range(4)]
@@ -49,7 +52,7 @@ def test_each_env_is_the_single_env_bit_for_bit(threads):
     venv.close()
     assert venv._core._pool is None
     x = venv._core.e.X.copy()
-    venv.step(hover(venv, 3))  # after close(): every block still steps, in the caller
+    venv.step(hover(venv, n))  # after close(): every block still steps, in the caller
     assert not np.any(np.all(venv._core.e.X == x, axis=1))
 
 

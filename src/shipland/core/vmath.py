@@ -26,6 +26,7 @@ import numpy as np
 from numba import types
 from numba.extending import intrinsic, overload
 
+from shipland.core.lanes import LaneType, lane_function
 from shipland.core.simd import SIMD
 
 __all__ = ["SIMD", "cos3", "exp3", "log3", "sin3"]
@@ -69,9 +70,12 @@ def _define(name, scalar, python):
     f.__name__ = f.__qualname__ = name
     f.__doc__ = f"({scalar.__name__}(a), {scalar.__name__}(b), {scalar.__name__}(c)); one SIMD call when compiled."
     vec = _vector_intrinsic(f"_ZGVdN4v_{scalar.__name__}") if SIMD else None
+    lanes = lane_function(f"_ZGVdN4v_{scalar.__name__}" if SIMD else scalar.__name__, SIMD)
 
     @overload(f, inline="always")
     def _compiled(a, b, c):
+        if any(isinstance(t, LaneType) for t in (a, b, c)):  # runs across lanes: a call per argument
+            return lambda a, b, c: (lanes(a), lanes(b), lanes(c))
         if vec is not None:
             return lambda a, b, c: vec(float(a), float(b), float(c))
         return lambda a, b, c: (scalar(a), scalar(b), scalar(c))

@@ -206,6 +206,61 @@ def log_row(row, t, x, w, pt, out, run, work):
     log_diagnostics(row, out, run.u, pt)
 
 
+@numba.njit(**INLINE)
+def start_steps(clk, k0, n, inp, run):
+    """Before steps k0 .. k0+n-1 of a run: the knot table over their stage times, and at the
+    first step the actuators at rest at the first command (with the actuator model off,
+    x[24:28] stay 0: the rotors see u)."""
+    x, u, pt = run.x, run.u, inp.pt
+    sea_ahead(clk.t0 + (k0 + n) * clk.h, pt, inp)
+    if ACTUATOR and pt.act_on and k0 == 0:
+        for i in range(4):
+            x[X_ACT + i] = min(max(u[i], pt.act_lo[i]), pt.act_hi[i]) if pt.act_sat else u[i]
+
+
+@numba.njit(**INLINE)
+def before_step(clk, k, inp, run, work):
+    """Step k of a run up to its RK4 (t = t0 + k h): the applied inputs ``work.ua`` (actuator
+    faults), the exogenous inputs at the stage times (``plant.exogenous3``), a log row every
+    ``log_every`` steps, then the events before the step: the initial state at k = 0,
+    touchdown while ``run.out`` arms it, the end of the duration at k = n_steps. Returns
+    (event, info, next k, t, w, w_m, w_1), as :func:`advance` returns the event."""
+    x, out, pt, ua = run.x, run.out, inp.pt, work.ua
+    t = clk.t0 + k * clk.h
+    for i in range(7):
+        ua[i] = run.u[i]
+    dtau = apply_faults(t, ua, pt)
+    w, w_m, w_1 = exogenous3(t, clk.h, k, x, pt, inp, dtau)
+    if clk.log_every > 0 and k % clk.log_every == 0 and run.n_log[0] < run.log.shape[0]:
+        log_row(run.log[run.n_log[0]], t, x, w, pt, out, run, work)
+        run.n_log[0] += 1
+    ev, info = EVENT_NONE, -1
+    if k == 0:  # the initial state itself (dispersion can put it outside the envelope)
+        ev, info = state_event(x, pt)
+    if ev != EVENT_NONE:
+        return ev, info, k, t, w, w_m, w_1
+    if out.touchdown_armed and touched_down(x, pt, work.rel):
+        return EVENT_TOUCHDOWN, -1, k, t, w, w_m, w_1
+    if WAVE_OFF and out.phase == PHASE_WAVE_OFF:  # forensics: the closest approach during a climb-out
+        z = relative_position(x, spot(pt))[2]
+        if not z >= run.summary[S_WO_MIN_Z]:  # NaN until the first wave-off
+            run.summary[S_WO_MIN_Z] = z
+    if k == clk.n_steps:
+        return EVENT_END, -1, k + 1, t, w, w_m, w_1
+    return EVENT_NONE, -1, k, t, w, w_m, w_1
+
+
+@numba.njit(**INLINE)
+def after_step(x, x_n, pt, ns):
+    """After the RK4 of a step: the event of the new state x_n (divergence, the envelope),
+    and x_n into x unless it diverged (a diverged run keeps its last finite state)."""
+    ev, info = state_event(x_n, pt)
+    if ev == EVENT_NONE or ev == EVENT_LEFT_ENVELOPE:
+        for i in range(ns):
+            x[i] = x_n[i]
+    return ev, info
+
+
 @numba.njit(**LINKED)
 def advance(clk, k0, n, inp, run, work):
     """Steps k0 .. k0+n-1 of a run with the inputs ``run.u`` held (ZOH).
@@ -219,60 +274,21 @@ def advance(clk, k0, n, inp, run, work):
     relative state; the caller records it); ``EVENT_END`` at k = n_steps;
     ``EVENT_DIVERGED`` / ``EVENT_LEFT_ENVELOPE`` after the step that broke it (info: the
     state index, ``layout.INFO_DISTANCE``). A diverged run keeps its last finite state.
+    ``sim.kernel.lanes.advance_lanes`` advances several runs alike, their RK4 in SIMD lanes.
     """
-    x, u, out, pt = run.x, run.u, run.out, inp.pt
-    ua, h, t0 = work.ua, clk.h, clk.t0
+    x, pt, h, x_n = run.x, inp.pt, clk.h, work.x_n
     ns = n_state(pt)
-    sea_ahead(t0 + (k0 + n) * h, pt, inp)  # the knot table over these steps' stage times
-    if ACTUATOR and pt.act_on and k0 == 0:  # the actuators start at rest at the first command (with the
-        for i in range(4):  # actuator model off, x[24:28] stay 0: the rotors see u)
-            x[X_ACT + i] = min(max(u[i], pt.act_lo[i]), pt.act_hi[i]) if pt.act_sat else u[i]
+    start_steps(clk, k0, n, inp, run)
     for k in range(k0, k0 + n):
-        t = t0 + k * h
-        for i in range(7):
-            ua[i] = u[i]
-        dtau = apply_faults(t, ua, pt)
-        w, w_m, w_1 = exogenous3(t, h, k, x, pt, inp, dtau)
-        if clk.log_every > 0 and k % clk.log_every == 0 and run.n_log[0] < run.log.shape[0]:
-            log_row(run.log[run.n_log[0]], t, x, w, pt, out, run, work)
-            run.n_log[0] += 1
-        if k == 0:  # the initial state itself (dispersion can put it outside the envelope)
-            ev, info = state_event(x, pt)
-            if ev != EVENT_NONE:
-                return ev, info, k, t
-        if out.touchdown_armed and touched_down(x, pt, work.rel):
-            return EVENT_TOUCHDOWN, -1, k, t
-        if WAVE_OFF and out.phase == PHASE_WAVE_OFF:  # forensics: the closest approach during a climb-out
-            z = relative_position(x, spot(pt))[2]
-            if not z >= run.summary[S_WO_MIN_Z]:  # NaN until the first wave-off
-                run.summary[S_WO_MIN_Z] = z
-        if k == clk.n_steps:
-            return EVENT_END, -1, k + 1, t
-        x_n = work.x_n
-        rk4_plant(
-            t,
-            x,
-            plant_input(x, ua, pt),
-            w,
-            w_m,
-            w_1,
-            pt,
-            h,
-            ns,
-            x_n,
-            work.k1,
-            work.k2,
-            work.k3,
-            work.k4,
-            work.xs,
-        )
-        ev, info = state_event(x_n, pt)
-        if ev == EVENT_NONE or ev == EVENT_LEFT_ENVELOPE:
-            for i in range(ns):
-                x[i] = x_n[i]  # a diverged run keeps its last finite state
+        ev, info, k_ev, t, w, w_m, w_1 = before_step(clk, k, inp, run, work)
+        if ev != EVENT_NONE:
+            return ev, info, k_ev, t
+        u = plant_input(x, work.ua, pt)
+        rk4_plant(t, x, u, w, w_m, w_1, pt, h, ns, x_n, work.k1, work.k2, work.k3, work.k4, work.xs)
+        ev, info = after_step(x, x_n, pt, ns)
         if ev != EVENT_NONE:
             return ev, info, k + 1, t + h
-    return EVENT_NONE, -1, k0 + n, t0 + (k0 + n) * h
+    return EVENT_NONE, -1, k0 + n, clk.t0 + (k0 + n) * h
 
 
 @numba.njit(**INLINE)
