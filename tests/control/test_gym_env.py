@@ -16,7 +16,7 @@ from shipland.envs import ShipLandingEnv  # noqa: E402
 from shipland.config.scenario import load_scenario  # noqa: E402
 from shipland.core import layout as L  # noqa: E402
 
-pytestmark = pytest.mark.slow  # the environments compile their own step kernel (envs.env_steps)
+pytestmark = pytest.mark.slow  # the environments compile their own step kernel (sim.kernel.env_step.env_steps)
 
 ROOT = Path(__file__).resolve().parents[2]
 
