@@ -140,12 +140,13 @@ def _is_value(t):
 
 
 def _is_lane(*tys):
-    return any(isinstance(t, LaneType) for t in tys) and all(
-        isinstance(t, (LaneType, types.Float, types.Integer)) for t in tys
-    )
+    return any(isinstance(t, LaneType) for t in tys) and all(_is_value(t) for t in tys)
 
 
-def _binary(name, emit):
+def _binary(name, emit, result=Lane):
+    """An intrinsic (a, b) -> ``result`` of two Lanes (a number taken into every lane):
+    ``emit(builder, va, vb)`` on their vectors."""
+
     @intrinsic
     def op(typingctx, a, b):
         if not _is_lane(a, b):
@@ -155,27 +156,25 @@ def _binary(name, emit):
             va, vb = (_vec(context, builder, t, v) for t, v in zip(sig.args, args))
             return emit(builder, va, vb)
 
-        return Lane(a, b), codegen
+        return result(a, b), codegen
 
     op.__name__ = name
     return op
 
 
 def _compare(name, code):
-    @intrinsic
-    def op(typingctx, a, b):
-        if not _is_lane(a, b):
-            return None
+    """A comparison, lane by lane: a LaneMask (bit l: lane l holds)."""
 
-        def codegen(context, builder, sig, args):
-            va, vb = (_vec(context, builder, t, v) for t, v in zip(sig.args, args))
-            bits = builder.bitcast(builder.fcmp_ordered(code, va, vb), ir.IntType(LANES))
-            return builder.zext(bits, ir.IntType(8))
+    def emit(b, x, y):
+        return b.zext(b.bitcast(b.fcmp_ordered(code, x, y), ir.IntType(LANES)), ir.IntType(8))
 
-        return LaneMask(a, b), codegen
+    return _binary(name, emit, LaneMask)
 
-    op.__name__ = name
-    return op
+
+def _select(name, code):
+    """Python's max (code ">") or min ("<") of two values, lane by lane: the second where it
+    compares so against the first, else the first (numba's scalar rule, NaN included)."""
+    return _binary(name, lambda b, x, y: b.select(b.fcmp_ordered(code, y, x), y, x))
 
 
 _ARITH = {
@@ -246,25 +245,6 @@ for _op, _impl in ((operator.neg, _neg), (abs, _abs), (np.sqrt, _sqrt)):
             return None
 
     _reg()
-
-
-def _select(name, code):
-    """Python's max (code ">") or min ("<") of two values, lane by lane: the second where it
-    compares so against the first, else the first (numba's scalar rule, NaN included)."""
-
-    @intrinsic
-    def op(typingctx, a, b):
-        if not _is_lane(a, b):
-            return None
-
-        def codegen(context, builder, sig, args):
-            va, vb = (_vec(context, builder, t, v) for t, v in zip(sig.args, args))
-            return builder.select(builder.fcmp_ordered(code, vb, va), vb, va)
-
-        return Lane(a, b), codegen
-
-    op.__name__ = name
-    return op
 
 
 for _op, _impl in ((max, _select("lane_max", ">")), (min, _select("lane_min", "<"))):
