@@ -276,7 +276,7 @@ def lane_function(symbol, vector):
 
     @intrinsic
     def call(typingctx, a):
-        if not isinstance(a, (LaneType, types.Float, types.Integer)):
+        if not _is_value(a):
             return None
 
         def codegen(context, builder, sig, args):

@@ -63,11 +63,17 @@ def _act(i, pn, mode, A, lo, hi, e, out):
 
 
 @numba.njit(**INLINE)
+def _inputs_run(i, e, no_log, n_log):
+    """Environment i's inputs and run state (engine bundles; no log)."""
+    inp = Inputs(e.PT[i], e.TURB[i], e.SEA[i], e.NOISE[i], e.AIR[i], e.WAKE, e.SEA_COEF[i], e.SEA_N[i : i + 1])
+    return inp, Run(e.X[i], e.U[i], e.OUTS[i], e.SUMM[i], no_log, n_log)
+
+
+@numba.njit(**INLINE)
 def _bundles(i, e, work, no_log, n_log):
     """Environment i's engine bundles: inputs, run state and scratch (``work`` with its
     measurement and delay buffer)."""
-    inp = Inputs(e.PT[i], e.TURB[i], e.SEA[i], e.NOISE[i], e.AIR[i], e.WAKE, e.SEA_COEF[i], e.SEA_N[i : i + 1])
-    run = Run(e.X[i], e.U[i], e.OUTS[i], e.SUMM[i], no_log, n_log)
+    inp, run = _inputs_run(i, e, no_log, n_log)
     w = Work(work.x_n, work.k1, work.k2, work.k3, work.k4, work.xs, work.ua, work.rel, work.dtrue, e.Y[i], e.YBUF[i])
     return inp, run, w
 
@@ -118,8 +124,7 @@ def _lane_bundles(src, lw, l):
     logged)), with the lane's one-run scratch (its RK4 stages are the lanes')."""
     e, no_log, n_log = src
     r = lw.IDS[l]
-    inp = Inputs(e.PT[r], e.TURB[r], e.SEA[r], e.NOISE[r], e.AIR[r], e.WAKE, e.SEA_COEF[r], e.SEA_N[r : r + 1])
-    run = Run(e.X[r], e.U[r], e.OUTS[r], e.SUMM[r], no_log, n_log)
+    inp, run = _inputs_run(r, e, no_log, n_log)
     x_n = lw.RX[l]
     w = Work(x_n, x_n, x_n, x_n, x_n, x_n, lw.RUA[l], lw.RREL[l], lw.RDT[l], e.Y[r], e.YBUF[r])
     return inp, run, w
